@@ -7,6 +7,10 @@ derivative along the track:
     z, dz_ds = excitation.vertical(s, side)    # [m], [1]
     y, dy_ds = excitation.lateral(s, side)     # [m], [1]
 
+and, for points on either rail at once (the wheels of a vehicle, one call per time step),
+
+    z, dz_ds, y, dy_ds = excitation.at_rails(s, right)   # right: bool array, True on the right rail
+
 Signs (track frame: x in the direction of travel, y to the left, z upward): a positive
 vertical irregularity raises the rail head; a positive lateral irregularity moves the rail head
 to the left. Irregularities are fixed in space, so a wheel at ``s_w(t) = s_w0 + V t`` meets
@@ -32,11 +36,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PPoly
 
 SIDES = ("left", "right")
 COMPONENTS = ("vertical_profile", "cross_level", "alignment", "gauge")
 FILE_COLUMNS = ("distance", "vertical left", "vertical right", "lateral left", "lateral right")
+_COLUMN = {("vertical", "left"): 0, ("vertical", "right"): 1, ("lateral", "left"): 2, ("lateral", "right"): 3}
 
 
 def _check_side(side):
@@ -134,6 +139,12 @@ class HarmonicIrregularity:
         _check_side(side)
         return self._profile(s) if self.direction == "lateral" else self._zero(s)
 
+    def at_rails(self, s, right):
+        """``(z, dz_ds, y, dy_ds)`` at distances ``s`` [m]; the rails are alike, ``right`` is unused."""
+        f, df = self._profile(s)
+        zero = np.zeros_like(f)
+        return (f, df, zero, zero) if self.direction == "vertical" else (zero, zero, f, df)
+
 
 # --------------------------------------------------------------------------------------------
 # Sampled irregularities (random realisations and files), cubic-spline interpolation
@@ -163,34 +174,47 @@ class SampledIrregularity:
         self.distance = np.asarray(distance, dtype=float)
         self.source = source
         bc = "periodic" if periodic else "not-a-knot"
-        columns = {
-            ("vertical", "left"): vertical_left, ("vertical", "right"): vertical_right,
-            ("lateral", "left"): lateral_left, ("lateral", "right"): lateral_right,
-        }
-        self._splines = {}
-        for key, values in columns.items():
-            spline = CubicSpline(self.distance, np.asarray(values, dtype=float), bc_type=bc)
-            self._splines[key] = (spline, spline.derivative())
+        # one spline of the four columns, in the order of _COLUMN: values and slopes together
+        columns = np.column_stack([vertical_left, vertical_right, lateral_left, lateral_right]).astype(float)
+        spline = CubicSpline(self.distance, columns, bc_type=bc)
+        d = spline.derivative()
+        self._spline = PPoly(np.concatenate([spline.c, np.pad(d.c, ((1, 0), (0, 0), (0, 0)))], axis=2),
+                             spline.x, extrapolate=False)  # fmt: skip
 
-    def _evaluate(self, direction, s, side):
-        _check_side(side)
+    def _evaluate(self, s):
+        """Values of the four columns and their slopes at ``s``, shape (8,) + s.shape."""
         s = np.asarray(s, dtype=float)
         lo, hi = self.distance[0], self.distance[-1]
-        if s.size and (s.min() < lo or s.max() > hi):
+        if s.size and not (s.min() >= lo and s.max() <= hi):  # also refuses NaN
             raise ValueError(
                 f"{self.source}: distance {s.min():.6g}..{s.max():.6g} m outside the range "
                 f"{lo:.6g}..{hi:.6g} m where the irregularity is defined"
             )
-        spline, slope = self._splines[(direction, side)]
-        return spline(s), slope(s)
+        return np.moveaxis(self._spline(s), -1, 0)
+
+    def _column(self, direction, s, side):
+        _check_side(side)
+        j = _COLUMN[direction, side]
+        values = self._evaluate(s)
+        return values[j], values[4 + j]
 
     def vertical(self, s, side):
         """Vertical irregularity [m] and its slope d/ds [1] at distances ``s`` [m]."""
-        return self._evaluate("vertical", s, side)
+        return self._column("vertical", s, side)
 
     def lateral(self, s, side):
         """Lateral irregularity [m] and its slope d/ds [1] at distances ``s`` [m]."""
-        return self._evaluate("lateral", s, side)
+        return self._column("lateral", s, side)
+
+    def at_rails(self, s, right):
+        """``(z, dz_ds, y, dy_ds)`` at distances ``s`` [m] on the rails ``right`` (bool, True: right)."""
+        values = self._evaluate(s)
+        right = np.asarray(right, dtype=bool)
+        z = np.where(right, values[1], values[0])
+        y = np.where(right, values[3], values[2])
+        dz = np.where(right, values[5], values[4])
+        dy = np.where(right, values[7], values[6])
+        return z, dz, y, dy
 
 
 def _periodic_series(amplitude, harmonic, phase, n_grid):

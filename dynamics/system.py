@@ -72,7 +72,7 @@ class CoupledSystem:
     vehicle : dynamics.vehicle.Vehicle
     track : dynamics.track.Track
     contact : dynamics.contact.model.WheelRailContact
-    excitation : object with ``vertical(s, side)`` and ``lateral(s, side)`` (dynamics.excitation)
+    excitation : object with ``at_rails(s, right)`` (dynamics.excitation)
     geometry : RailGeometry
     speed : float [m s-1]
     start : float [m]
@@ -113,20 +113,12 @@ class CoupledSystem:
         self.T = np.array(T)
         self.R = np.array(R)
         self._TR = np.concatenate([self.T, self.R], axis=1).reshape(N_WHEELS * 6, self.n_vehicle)
-        self._left = self.side_index == 0
+        self._right = self.side_index == 1
 
     # ------------------------------------------------------------------ kinematics
     def positions(self, t):
         """Track positions [m] of the eight wheels at time ``t`` [s]."""
         return self.x0 + self.speed * t
-
-    def _irregularity(self, x):
-        """Vertical and lateral irregularity and their slopes at the wheels (vehicle frame)."""
-        z, dz, y, dy = (np.empty(N_WHEELS) for _ in range(4))
-        for side, mask in (("left", self._left), ("right", ~self._left)):
-            z[mask], dz[mask] = self.excitation.vertical(x[mask], side)
-            y[mask], dy[mask] = self.excitation.lateral(x[mask], side)
-        return z, dz, y, dy
 
     def contact_state(self, t, u, v, vertical_offset=0.0, hertz_only=False):
         """All contact quantities of the eight wheels at state ``(u, v)``; dict of arrays.
@@ -143,7 +135,7 @@ class CoupledSystem:
 
         x = self.positions(t)
         z_t, y_t, phi_t, zd_t, yd_t, phid_t = self.track.rail_state_at(x, self.side_index, ut, vt)
-        z_irr, dz_irr, y_irr, dy_irr = self._irregularity(x)
+        z_irr, dz_irr, y_irr, dy_irr = self.excitation.at_rails(x, self._right)  # vehicle frame
         h = g.head_height
         # rail head (profile origin) in the vehicle frame: axis (-y_t, -z_t) plus roll x (0, 0, h)
         head_y = -y_t - phi_t * h + y_irr

@@ -291,8 +291,16 @@ def required_length(speed, duration, vehicle_length, end_margin=20.0):
 
 
 def n_sleepers_for_length(length, sleeper_spacing):
-    """Smallest sleeper count ``N`` with ``(N + 1) d >= length``."""
-    return max(3, int(np.ceil(length / sleeper_spacing - 1.0 - 1e-9)))
+    """Smallest sleeper count ``N`` with ``(N + 1) d >= length`` and ``N + 1`` 5-smooth.
+
+    The sleeper sums of :meth:`Track.internal_force` are DST-Is of length ``N``, computed by an
+    FFT of length ``2 (N + 1)``; a large prime factor of ``N + 1`` makes it several times slower
+    (337 for 336 sleepers: 73 against 16 us for the six rows). ``N + 1`` is therefore the next
+    product of 2, 3 and 5 (:func:`scipy.fft.next_fast_len`), which lengthens the section by at
+    most a few bays beyond ``length``.
+    """
+    shortest = max(4, int(np.ceil(length / sleeper_spacing - 1e-9)))
+    return scipy.fft.next_fast_len(shortest, real=True) - 1
 
 
 class Track:

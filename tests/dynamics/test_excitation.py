@@ -204,6 +204,35 @@ def test_file_round_trip(tmp_path, sep):
     np.testing.assert_allclose(dz, -2e-3 * k * np.sin(k * q), atol=1e-8)
     np.testing.assert_allclose(irregularity.lateral(q, "left")[0], 5e-4 * np.sin(2 * k * q), atol=1e-8)
 
+    # the value at the last node is defined; beyond it the query is refused
+    np.testing.assert_allclose(irregularity.vertical(np.array([20.0]), "right")[0], [2e-3], atol=1e-12)
+    with pytest.raises(ValueError, match="outside the range"):
+        irregularity.vertical(np.array([20.0 + 1e-9]), "left")
+
+
+def test_at_rails_picks_each_points_rail(tmp_path):
+    """The one-call query of the wheels equals the per-rail queries, for every excitation type."""
+    s = np.linspace(0.0, 20.0, 401)
+    k = 2 * np.pi / 10.0
+    columns = [1e-3 * np.sin(k * s), 2e-3 * np.cos(k * s), 5e-4 * np.sin(2 * k * s), 3e-4 * np.cos(3 * k * s)]
+    excitations = [
+        read_irregularity_file(write_rows(tmp_path / "i.txt", np.column_stack([s, *columns]))),
+        white_noise_roughness(1e-9, 500.0, SPEED, 40.0, seed=5, rails="independent"),
+        HarmonicIrregularity(1.18, 5e-5, lead_in=1.0, ramp_length=2.0),
+        HarmonicIrregularity(1.18, 5e-5, direction="lateral"),
+    ]
+    q = np.array([0.3, 0.3, 2.9, 2.9, 7.7, 7.7, 19.2, 19.2])
+    right = np.tile([False, True], 4)
+    for irregularity in excitations:
+        z, dz, y, dy = irregularity.at_rails(q, right)
+        for side, mask in (("left", ~right), ("right", right)):
+            for (value, slope), (v, d) in ((irregularity.vertical(q[mask], side), (z, dz)),
+                                           (irregularity.lateral(q[mask], side), (y, dy))):  # fmt: skip
+                np.testing.assert_array_equal(v[mask], value)
+                np.testing.assert_array_equal(d[mask], slope)
+    z, _, y, _ = excitations[0].at_rails(q, right)  # the file's rails differ: the picking is seen
+    assert np.all(z[right] != z[~right]) and np.all(y[right] != y[~right])
+
 
 @pytest.mark.parametrize(
     ("bad_line", "message"),

@@ -435,8 +435,18 @@ def test_end_margin_leaves_the_receptance_unchanged(values):
 def test_required_length():
     L = required_length(500 / 3.6, 1.2, 20.0)
     np.testing.assert_allclose(L, 500 / 3.6 * 1.2 + 20.0 + 40.0)
-    N = n_sleepers_for_length(L, 0.6)
-    assert (N + 1) * 0.6 >= L > N * 0.6
+    def five_smooth(m):
+        for p in (2, 3, 5):
+            while m % p == 0:
+                m //= p
+        return m == 1
+
+    for length in (L, 201.0, 202.2, 36.0):  # 202.2 m: 337 bays, prime
+        N = n_sleepers_for_length(length, 0.6)
+        assert (N + 1) * 0.6 >= length and five_smooth(N + 1)  # a fast DST-I of the sleeper sums
+        shorter = [m for m in range(1, N + 1) if m * 0.6 >= length and five_smooth(m)]
+        assert not shorter, f"{length} m: {shorter[0]} bays would do"
+        assert (N + 1) * 0.6 < 1.1 * length + 0.6
     with pytest.raises(ValueError, match="speed"):
         required_length(0.0, 1.2, 20.0)
 
