@@ -1,7 +1,8 @@
 """Cost of the coupled vehicle/track model: wall seconds per simulated second and peak memory.
 
-Builds the 500 km/h harmonic case of ``workflow/config/config.yaml`` at the production time step,
-rigid and elastic wheelsets in the same run (the elastic modes come from a coarse FE solution of
+Builds the 500 km/h harmonic case of ``workflow/config/config.yaml`` at the production time step
+and on the production track section (long enough for the case's lead-in and duration), rigid and
+elastic wheelsets in the same run (the elastic modes come from a coarse FE solution of
 the configured wheelset), integrates ``--duration`` simulated seconds of each and prints the rate,
 the peak resident memory and where the time goes (cProfile, top functions), with the machine.
 
@@ -26,7 +27,8 @@ sys.path.insert(0, str(REPOSITORY))
 
 from dynamics.contact.profiles import load_profile  # noqa: E402
 from dynamics.parameters import load_parameter_set  # noqa: E402
-from dynamics.simulate import build, run  # noqa: E402
+from dynamics.simulate import build, case_speed, run  # noqa: E402
+from dynamics.track import required_length  # noqa: E402
 from fem.dataset import wheelset_modes_dataset  # noqa: E402
 from fem.wheelset import geometry_from_parameters, wheelset_modes  # noqa: E402
 
@@ -42,8 +44,15 @@ def main():
     geometry = geometry_from_parameters(load_parameter_set(REPOSITORY / config["parameters"]["wheelset"]))
     modes = wheelset_modes_dataset(wheelset_modes(geometry, max_frequency=200.0, refinement=0, n_axle_samples=221),
                                    geometry, refinement=0)  # fmt: skip
-    case = dict(config["cases"][args.case], duration=args.duration)
-    settings = dict(config["dynamics"], lead_in=0.02)
+    production = config["cases"][args.case]
+    speed = case_speed(args.case, production)
+    vehicle = values["vehicle"]
+    # the production section (its lead-in and duration), whatever the benchmarked duration
+    length = required_length(speed, config["dynamics"]["lead_in"] + production["duration"],
+                             2 * (vehicle["half_bogie_centre_distance"] + vehicle["half_wheelbase"]),
+                             config["dynamics"]["end_margin"])  # fmt: skip
+    case = dict(production, duration=args.duration)
+    settings = dict(config["dynamics"], lead_in=0.02, track_length=length)
     wheel = load_profile(REPOSITORY / config["profiles"]["wheel"])
     rail = load_profile(REPOSITORY / config["profiles"]["rail"])
     print(f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
@@ -60,15 +69,15 @@ def main():
         run(built, settings)
         wall = time.perf_counter() - start
         simulated = settings["lead_in"] + args.duration
-        steps = int(round(simulated / settings["time_step"]))
+        steps = int(round(simulated / built["time_step"]))
         rates[model] = wall / simulated
-        print(f"\n{model}: {built['system'].n_dof} DOFs, track {built['track'].length:.0f} m, dt {settings['time_step']:g} s, "
+        print(f"\n{model}: {built['system'].n_dof} DOFs, track {built['track'].length:.0f} m, dt {built['time_step']:g} s, "
               f"setup {setup:.1f} s; {wall:.1f} s wall for {simulated:.2f} s simulated = "
               f"{rates[model]:.1f} wall s per simulated s ({wall / steps * 1e6:.0f} us per step)")  # fmt: skip
         profile = cProfile.Profile()
         profile.enable()
         for k in range(2000):  # where the time goes: the acceleration function, profiled
-            built["system"].acceleration(k * settings["time_step"], built["u0"], built["v0"])
+            built["system"].acceleration(k * built["time_step"], built["u0"], built["v0"])
         profile.disable()
         pstats.Stats(profile).sort_stats("tottime").print_stats(8)
     print(f"elastic / rigid cost: {rates['elastic'] / rates['rigid']:.2f}")

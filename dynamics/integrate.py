@@ -30,8 +30,19 @@ engineering. Int. J. Numer. Meth. Engng 39, 4199-4214 (key ``zhai1996``), eqs. f
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from tqdm import tqdm
+
+
+@numba.njit(cache=True)
+def _zhai_update(u, v, a, a_prev, dt, psi, phi):
+    """One displacement and velocity update of Zhai's method, in place (module docstring)."""
+    ca, cp = (0.5 + psi) * dt * dt, psi * dt * dt
+    va, vp = (1.0 + phi) * dt, phi * dt
+    for i in range(u.size):
+        u[i] += v[i] * dt + ca * a[i] - cp * a_prev[i]
+        v[i] += va * a[i] - vp * a_prev[i]
 
 
 class NumericalInstabilityError(RuntimeError):
@@ -292,7 +303,6 @@ class ZhaiIntegrator:
         self.n = 0
         self.a = self._evaluate(self.t, np.empty_like(self.u))
         self.a_prev = self.a.copy()
-        self._work = np.empty_like(self.u)
 
     def _evaluate(self, t, out):
         a = self.fun(t, self.u, self.v)
@@ -305,24 +315,12 @@ class ZhaiIntegrator:
 
     def step(self):
         """Advance the state by one time step ``dt`` in place."""
-        dt = self.dt
         psi, phi = (0.0, 0.0) if self.n == 0 else (self.psi, self.phi)
-        u, v, a, a_prev, w = self.u, self.v, self.a, self.a_prev, self._work
-        # u_{n+1} = u_n + v_n dt + (1/2 + psi) a_n dt^2 - psi a_{n-1} dt^2
-        np.multiply(v, dt, out=w)
-        u += w
-        np.multiply(a, (0.5 + psi) * dt * dt, out=w)
-        u += w
-        np.multiply(a_prev, psi * dt * dt, out=w)
-        u -= w
-        # v_{n+1} = v_n + (1 + phi) a_n dt - phi a_{n-1} dt
-        np.multiply(a, (1.0 + phi) * dt, out=w)
-        v += w
-        np.multiply(a_prev, phi * dt, out=w)
-        v -= w
+        _zhai_update(self.u, self.v, self.a, self.a_prev, self.dt, psi, phi)
+        a, a_prev = self.a, self.a_prev
         # a_{n+1} overwrites the buffer of a_{n-1}, which is no longer needed
         self.n += 1
-        self.t = self.t0 + self.n * dt
+        self.t = self.t0 + self.n * self.dt
         self.a, self.a_prev = self._evaluate(self.t, a_prev), a
 
     def snapshot(self):

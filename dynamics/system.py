@@ -200,11 +200,12 @@ class CoupledSystem:
     def contact_forces(self, c):
         """Generalised contact forces on the vehicle and on the track from a contact state."""
         F, M, arm = c["force"], c["moment"], c["arm"]
-        moment = M.copy()  # + arm x F, arm = (0, arm_y, arm_z)
-        moment[:, 0] += arm[:, 1] * F[:, 2] - arm[:, 2] * F[:, 1]
-        moment[:, 1] += arm[:, 2] * F[:, 0]
-        moment[:, 2] -= arm[:, 1] * F[:, 0]
-        f_vehicle = np.einsum("kin,ki->n", self.T, F) + np.einsum("kin,ki->n", self.R, moment)
+        load = np.empty((N_WHEELS, 6))  # per wheel: force, then moment M + arm x F, arm = (0, arm_y, arm_z)
+        load[:, :3] = F
+        load[:, 3] = M[:, 0] + arm[:, 1] * F[:, 2] - arm[:, 2] * F[:, 1]
+        load[:, 4] = M[:, 1] + arm[:, 2] * F[:, 0]
+        load[:, 5] = M[:, 2] - arm[:, 1] * F[:, 0]
+        f_vehicle = load.reshape(-1) @ self._TR  # T^T F + R^T moment of every wheel
         # on the rail: -F at the contact point, lever (lever_y, h) about the rail axis
         h = self.geometry.head_height
         Mx_rail = -(c["lever_y"] * F[:, 2] - h * F[:, 1]) - M[:, 0]

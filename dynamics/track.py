@@ -118,6 +118,7 @@ Zhai W. (2007/2009), Vehicle-Track Coupled Dynamics, Science Press (modal rail w
 ``Z_k = sqrt(2 / (m l)) sin(k pi x / l)``, Timoshenko rail, pad and sleeper model).
 """
 
+import numba
 import numpy as np
 import scipy.fft
 import scipy.sparse as sp
@@ -155,6 +156,45 @@ STATE_FIELDS = (
     "sleeper_vertical", "sleeper_lateral", "sleeper_roll", "ballast_left", "ballast_right",
 )  # fmt: skip
 _N_RAIL_FIELDS = 8
+
+
+@numba.njit(cache=True)
+def _fold_add(X, rows, gain, bins, signs, out):
+    """``out[r, bins[k]] += signs[k] gain[r, k] X[rows[r], k]``: modes onto the DST-I bins.
+
+    Mode k (1-based) samples at the sleepers as ``sin(k pi j / (N+1))``, which equals
+    ``sign_k sin(r_k pi j / (N+1))`` with ``r_k = k mod 2(N+1)`` reflected into 1 ... N (sign 0
+    at the nodes r = 0, N + 1): a signed many-to-one map of modes onto bins ``bins = r_k - 1``.
+    """
+    for r in range(rows.size):
+        x, g, o = X[rows[r]], gain[r], out[r]
+        for k in range(bins.size):
+            o[bins[k]] += signs[k] * g[k] * x[k]
+
+
+@numba.njit(cache=True)
+def _unfold_add(B, rows, gain, bins, signs, out):
+    """``out[rows[r], k] += signs[k] gain[r, k] B[r, bins[k]]``: transpose of :func:`_fold_add`."""
+    for r in range(rows.size):
+        b, g, o = B[r], gain[r], out[rows[r]]
+        for k in range(bins.size):
+            o[k] += signs[k] * g[k] * b[bins[k]]
+
+
+@numba.njit(cache=True)
+def _rotated_sines(theta, block, out):
+    """``out[p, k - 1] = sin(k theta[p])`` for k = 1 ... out.shape[1] by rotations (see :meth:`Track._sines`)."""
+    n = out.shape[1]
+    c1, s1 = np.cos(theta), np.sin(theta)
+    c, s = np.empty_like(theta), np.empty_like(theta)
+    for start in range(0, n + 1, block):
+        for p in range(theta.size):
+            c[p], s[p] = np.cos(start * theta[p]), np.sin(start * theta[p])
+        for k in range(start, min(start + block, n + 1)):
+            for p in range(theta.size):
+                if k >= 1:
+                    out[p, k - 1] = s[p]
+                s[p], c[p] = s[p] * c1[p] + c[p] * s1[p], c[p] * c1[p] - s[p] * s1[p]
 
 
 def check_track_values(values):
@@ -376,9 +416,8 @@ class Track:
         self.n_dof = int(ends[-1])
         self._n_rail_rows = 8 if both else 6
         # rows of the rail block (n_rail_rows, n) that are sampled at sleepers and contacts, in
-        # the order w_L, w_R, v_L, v_R, phi_L, phi_R: vertical rows and the other four
-        self._vertical_rows = slice(0, 4, 2) if both else slice(0, 2)
-        self._other_rows = slice(4, 8) if both else slice(2, 6)
+        # the order w_L, w_R, v_L, v_R, phi_L, phi_R
+        self._sampled_rows = np.array([0, 2, 4, 5, 6, 7]) if both else np.arange(6)
         # the same as contiguous blocks of the state vector: (state slice, rows of the six)
         sl = self.slices
         rest = slice(sl["rail_lateral_left"].start, sl["rail_roll_right"].stop)
@@ -417,42 +456,15 @@ class Track:
         # Folding of mode k onto the DST-I bin of the sleeper grid: sin(k pi j / (N+1)) equals
         # sign_k sin(r_k pi j / (N+1)) with r_k = k mod 2(N+1) reflected into 1..N (sign 0 at the
         # sleeper nodes r = 0, N+1): a signed permutation for n <= N + 1, done by indexing.
-        self._period = 2 * (N + 1)
-        self._n_periods = -(-(n + 1) // self._period)  # ceil((n + 1) / 2(N+1))
-        self._residue = np.arange(1, n + 1) % self._period
+        residue = np.arange(1, n + 1) % (2 * (N + 1))
+        self._bins = np.where(residue <= N, residue - 1, 2 * (N + 1) - residue - 1).clip(0, N - 1)
+        self._bin_signs = np.select([(residue >= 1) & (residue <= N), residue >= N + 2], [1.0, -1.0], 0.0)
         self._sleeper_block = slice(self.slices["sleeper_vertical"].start, self.n_dof)
         self._max_frequency = None
         self._sampling_key = None
         self._sampling = None
 
     # ------------------------------------------------------------------ rail <-> sleepers
-    def _fold(self, Q):
-        """Sum the rows ``Q`` (rows, n_modes) onto the DST-I bins (rows, n_sleepers) by aliasing."""
-        N, n = self.n_sleepers, self.n_modes
-        if n <= N + 1:  # no aliasing: bin k for k <= N, mode N + 1 has nodes at the sleepers
-            if n >= N:
-                return Q[:, :N]
-            out = np.zeros((Q.shape[0], N))
-            out[:, :n] = Q
-            return out
-        G = np.zeros((Q.shape[0], self._n_periods * self._period))
-        G[:, 1 : n + 1] = Q
-        G = G.reshape(Q.shape[0], self._n_periods, self._period).sum(axis=1)
-        return G[:, 1 : N + 1] - G[:, : N + 1 : -1]
-
-    def _unfold(self, X):
-        """Transpose of :meth:`_fold`: DST-I bins (rows, n_sleepers) to modes (rows, n_modes)."""
-        N, n = self.n_sleepers, self.n_modes
-        if n <= N + 1:
-            out = np.zeros((X.shape[0], n))
-            out[:, : min(n, N)] = X[:, : min(n, N)]
-            return out
-        Xe = np.empty((X.shape[0], self._period))
-        Xe[:, 0] = Xe[:, N + 1] = 0.0
-        Xe[:, 1 : N + 1] = X
-        Xe[:, N + 2 :] = -X[:, ::-1]
-        return Xe.take(self._residue, axis=1)
-
     def at_sleepers(self, Q):
         """Sum ``sum_k Q[..., k] sin(beta_k x_j)`` at the sleepers, O(n + N log N).
 
@@ -464,11 +476,17 @@ class Track:
         -------
         array (rows, n_sleepers)
         """
-        return 0.5 * scipy.fft.dst(self._fold(np.asarray(Q)), type=1, axis=-1)
+        Q = np.asarray(Q, dtype=float)
+        folded = np.zeros((Q.shape[0], self.n_sleepers))
+        _fold_add(Q, np.arange(Q.shape[0]), np.ones_like(Q), self._bins, self._bin_signs, folded)
+        return 0.5 * scipy.fft.dst(folded, type=1, axis=-1)
 
     def from_sleepers(self, P):
         """Transpose of :meth:`at_sleepers`: ``sum_j P[..., j] sin(beta_k x_j)``, (rows, n_modes)."""
-        return self._unfold(0.5 * scipy.fft.dst(np.asarray(P), type=1, axis=-1))
+        B = 0.5 * scipy.fft.dst(np.asarray(P, dtype=float), type=1, axis=-1)
+        out = np.zeros((B.shape[0], self.n_modes))
+        _unfold_add(B, np.arange(B.shape[0]), np.ones_like(out), self._bins, self._bin_signs, out)
+        return out
 
     # ------------------------------------------------------------------ forces
     def internal_force(self, u, v):
@@ -484,14 +502,11 @@ class Track:
         nr = self._n_rail_rows
         ru = u[: nr * n].reshape(nr, n)
         rv = v[: nr * n].reshape(nr, n)
-        V, O = self._vertical_rows, self._other_rows
-        gk, gc = self._pad_k_gain, self._pad_c_gain
-        Q = np.empty((6, n))
-        np.multiply(gk[:2], ru[V], out=Q[:2])
-        Q[:2] += gc[:2] * rv[V]
-        np.multiply(gk[2:], ru[O], out=Q[2:])
-        Q[2:] += gc[2:] * rv[O]
-        pads = scipy.fft.dst(self._fold(Q), type=1, axis=-1)  # rail side of the pad forces
+        rows, bins, signs = self._sampled_rows, self._bins, self._bin_signs
+        pads = np.zeros((6, N))
+        _fold_add(ru, rows, self._pad_k_gain, bins, signs, pads)
+        _fold_add(rv, rows, self._pad_c_gain, bins, signs, pads)
+        pads = scipy.fft.dst(pads, type=1, axis=-1)  # rail side of the pad forces
 
         block = self._sleeper_block
         Y = np.concatenate((u[block], v[block])).reshape(10, N)
@@ -505,14 +520,12 @@ class Track:
         fs[3:5, :-1] -= shear
         fs[3:5, 1:] += shear
 
-        back = self._unfold(scipy.fft.dst(pads, type=1, axis=-1))
         fr = f[: nr * n].reshape(nr, n)
         np.multiply(self._K_rail_rows, ru, out=fr)
         if nr == 8:  # deflection/rotation coupling of the two-branch Timoshenko blocks
             fr[0:4:2] += self._Kqp * ru[1:4:2]
             fr[1:4:2] += self._Kqp * ru[0:4:2]
-        fr[V] += self._back_gain[:2] * back[:2]
-        fr[O] += self._back_gain[2:] * back[2:]
+        _unfold_add(scipy.fft.dst(pads, type=1, axis=-1), rows, self._back_gain, bins, signs, fr)
         return f
 
     def _pad_constants(self):
@@ -755,22 +768,14 @@ class Track:
     def _sines(self, x):
         """``sin(k theta_p)``, ``theta_p = pi x_p / L``, k = 1 ... n_modes, (points, n_modes).
 
-        By angle addition, ``sin((j B + i) theta) = sin(j B theta) cos(i theta) +
-        cos(j B theta) sin(i theta)`` with ``B ~ sqrt(n)``: one small batched matrix product
-        instead of ``points n`` sine evaluations (half the time at 378 modes; the two differ by
-        the rounding of the arguments, ~1e-16 ``n theta``).
+        By rotation, ``sin((k + 1) theta) = sin(k theta) cos(theta) + cos(k theta) sin(theta)``,
+        restarted from ``sin`` and ``cos`` of ``j B theta`` every ``B ~ sqrt(n)`` modes
+        (:func:`_rotated_sines`): ``2 n / B`` sine evaluations per point instead of ``n``, with
+        rounding errors of order ``B`` eps (tested against ``np.sin`` to 1e-12).
         """
-        n = self.n_modes
-        B = int(np.ceil(np.sqrt(n + 1)))
-        J = -(-(n + 1) // B)
-        theta = x * (np.pi / self.length)
-        small = np.multiply.outer(theta, np.arange(B))
-        large = np.multiply.outer(theta, B * np.arange(J))
-        left = np.empty((x.size, J, 2))
-        left[..., 0], left[..., 1] = np.sin(large), np.cos(large)
-        right = np.empty((x.size, 2, B))
-        right[:, 0], right[:, 1] = np.cos(small), np.sin(small)
-        return (left @ right).reshape(x.size, J * B)[:, 1 : n + 1]
+        out = np.empty((x.size, self.n_modes))
+        _rotated_sines(x * (np.pi / self.length), int(np.ceil(np.sqrt(self.n_modes + 1))), out)
+        return out
 
     def _side_index(self, side, count):
         side = np.broadcast_to(np.asarray(side), (count,))

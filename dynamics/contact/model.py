@@ -5,8 +5,9 @@ simulated second). :class:`WheelRailContact` moves everything that depends on th
 geometry only out of the time step: on the grid of a
 :class:`~dynamics.contact.geometry.ContactTable` (wheel lateral position and roll relative to
 its rail) it tabulates, next to the geometry, the Hertz and Kalker factors of the contact, so
-that one evaluation is a bilinear interpolation and a few elementwise operations on arrays of
-the contacts' size, without validation (the table is validated once, when it is built).
+that one evaluation is a bilinear interpolation and a few scalar operations per contact, in one
+compiled loop (numba) over the contacts, without validation (the table is validated once, when
+it is built).
 
 Normal contact. With the separation s measured along the rail's vertical (negative for
 interpenetration) and the contact angle gamma_r of the contact plane relative to the rail's
@@ -54,6 +55,7 @@ vertical interpenetration); Johnson (1985), Contact Mechanics, section 4.2 (Hert
 (1990) and Shen, Hedrick & Elkins (1983) (creep forces, see :mod:`dynamics.contact.creep`).
 """
 
+import numba
 import numpy as np
 
 from dynamics.contact import creep, normal
@@ -62,6 +64,7 @@ from dynamics.contact.geometry import ContactTable
 
 _GEOMETRY = ("wheel_contact_y", "rail_contact_y", "rolling_radius", "contact_angle", "separation", "A", "B")
 _ANGLE, _SEPARATION = 3, 4
+_N_GEOMETRY = len(_GEOMETRY)
 # Rows after the geometry: tabulated as alpha, beta, k11, k22, k23, k33, K, mu K and multiplied
 # in place by p raised to these powers:
 _CONTACT = ("a", "b", "f11", "f22", "f23", "f33", "normal_force", "friction_limit")
@@ -72,46 +75,77 @@ _N_FIELDS = len(_FIELDS)
 _EDGE_TOLERANCE = 1e-9  # [cells] rounding tolerance at the table edges
 
 
-def _constant(value, dtype=float):
-    """Read-only 0-d array: cheaper than a Python number as a ufunc operand on small arrays."""
-    c = np.array(value, dtype=dtype)
-    c.setflags(write=False)
-    return c
+_EMPTY = np.empty(0)  # no series compliance
+_SMALLEST_LOAD = np.finfo(float).tiny  # [N] divisor guard of the saturation at zero load
 
 
-_ZERO, _ONE, _THREE, _MINUS_NINTH = _constant(0.0), _constant(1.0), _constant(3.0), _constant(-1.0 / 9.0)
-_SMALLEST_LOAD = _constant(np.finfo(float).tiny)  # [N] divisor guard of the saturation at zero load
+@numba.njit(cache=True)
+def _evaluate_contacts(pose, compliance, coefficients, origin, inverse_step, last_index, n_roll,
+                       rounding_margin, out):  # fmt: skip
+    """Contact state of each column of ``pose`` into ``out`` (fields, contacts), in place.
+
+    ``pose`` rows: wheel lateral, vertical, roll, rail lateral, vertical, roll (side frame);
+    ``compliance`` (contacts,) or empty. Relative pose ``(eta, zeta) = R(-rail_roll)
+    (wheel - rail)``; bilinear interpolation of the tabulated fields in the cell of
+    ``(eta, wheel_roll - rail_roll)``; vertical interpenetration ``p = max(-separation, 0)``,
+    shared with the series compliance (:meth:`WheelRailContact.evaluate`); the load-dependent
+    rows times ``p`` to the powers of ``_POWERS``. Returns the first contact outside the table
+    (or with a non-finite pose), -1 if none.
+    """
+    n_fields = coefficients.shape[2]
+    for i in range(out.shape[1]):
+        c, s = np.cos(pose[5, i]), np.sin(pose[5, i])
+        dy, dz = pose[0, i] - pose[3, i], pose[1, i] - pose[4, i]
+        zeta = dz * c - dy * s
+        u = (dy * c + dz * s - origin[0]) * inverse_step[0]
+        v = (pose[2, i] - pose[5, i] - origin[1]) * inverse_step[1]
+        if not ((last_index[0] - u) * u >= rounding_margin and (last_index[1] - v) * v >= rounding_margin):
+            return i
+        iu, iv = int(u), int(v)
+        wu, wv = u - iu, v - iv
+        wuv = wu * wv
+        cell = iu * n_roll + iv
+        for f in range(n_fields):
+            out[f, i] = (coefficients[cell, 0, f] + wu * coefficients[cell, 1, f]
+                         + wv * coefficients[cell, 2, f] + wuv * coefficients[cell, 3, f])  # fmt: skip
+        separation = out[_SEPARATION, i] + zeta
+        out[_SEPARATION, i] = separation
+        p = max(-separation, 0.0)
+        if compliance.size:
+            # Hertz approach s^2 solving s^2 + a s^3 = p, a = c cos(gamma_r) K: Newton from sqrt(p)
+            a = compliance[i] * np.cos(out[_ANGLE, i]) * out[_NORMAL_FORCE, i]
+            root = np.sqrt(p)
+            for _ in range(4):
+                root -= (root * root * (1.0 + a * root) - p) / max(root * (2.0 + 3.0 * a * root), 1e-300)
+            p = root * root
+        out[_ANGLE, i] += pose[5, i]
+        root = np.sqrt(p)
+        for f in range(_N_GEOMETRY, n_fields):
+            power = _POWERS[f - _N_GEOMETRY]
+            out[f, i] *= root if power == 0.5 else (p if power == 1.0 else (p * root if power == 1.5 else p * p))
+    return -1
 
 
-class _WorkArrays:
-    """Preallocated intermediate arrays for contacts of one shape."""
+@numba.njit(cache=True)
+def _she_creep_forces(f11, f22, f23, f33, friction_limit, xi_x, xi_y, spin, spin_moment, out):
+    """Shen-Hedrick-Elkins forces ``Fx, Fy`` and spin moment ``Mz`` into ``out`` (3, contacts)."""
+    for i in range(out.shape[1]):
+        fx = f11[i] * xi_x[i]  # minus the linear forces until scaled
+        fy = f22[i] * xi_y[i] + f23[i] * spin[i]
+        beta = np.hypot(fx, fy) / max(friction_limit[i], _SMALLEST_LOAD)  # N = 0: F = 0, beta = 0
+        x = min(beta, 3.0)
+        minus_eps = ((1.0 - x / 9.0) * x - 3.0) / max(beta, 3.0)
+        out[0, i] = fx * minus_eps
+        out[1, i] = fy * minus_eps
+        out[2, i] = (f33[i] * spin[i] - f23[i] * xi_y[i]) * minus_eps if spin_moment else 0.0
 
-    def __init__(self, shape, n_roll, table_origin, table_inverse_step, table_last_index):
-        def empty(*lead, dtype=float):
-            return np.empty(lead + shape, dtype=dtype)
 
-        def rows(array):  # views of the rows, 0-d arrays for scalar contacts
-            return tuple(array[k, ...] for k in range(array.shape[0]))
-
-        self.cos, self.sin, self.zeta = empty(), empty(), empty()
-        self.offset, self.rotated, self.swapped = empty(2), empty(2), empty(2)
-        self.offset_rows, self.rotated_rows, self.swapped_rows = rows(self.offset), rows(self.rotated), rows(self.swapped)
-        self.offset_swapped = self.offset[::-1]
-        self.index, self.margin = empty(2), empty(2)
-        self.index_rows = rows(self.index)
-        self.weights = empty(4)  # bilinear weights 1, u, v, u v
-        self.weights[0] = 1.0
-        self.weights_uv, self.weights_rows = self.weights[1:3], rows(self.weights)
-        self.weights_matrices = self.weights.reshape(4, -1).T[:, None, :]  # (contacts, 1, 4) view
-        self.cell = empty(dtype=np.intp)
-        self.p, self.powers = empty(), empty(len(_POWERS))
-        self.temp, self.beta, self.clipped, self.mu_N = empty(), empty(), empty(), empty()
-        self.n_roll = _constant(n_roll, np.intp)
-        column = (slice(None),) + (None,) * len(shape)
-        self.origin = table_origin[column]
-        self.inverse_step = table_inverse_step[column]
-        self.last_index = table_last_index[column]
-        self.exponents = np.array(_POWERS)[column]
+def _flat(value, shape):
+    """``value`` as a float array of ``shape``, flattened (a view where it already is one)."""
+    a = np.asarray(value, dtype=float)
+    if a.shape != shape:
+        a = np.broadcast_to(a, shape)
+    return a.reshape(-1)
 
 
 class WheelRailContact:
@@ -121,8 +155,7 @@ class WheelRailContact:
     (arrays of one shape, e.g. the eight wheels of a vehicle) and :meth:`creep_forces` the
     Shen-Hedrick-Elkins creep forces from that state. Equations: module docstring.
 
-    An instance keeps work arrays per contact shape and is therefore not safe for concurrent
-    use from several threads; the arrays it returns are new on every call.
+    The arrays it returns are new on every call.
 
     Attributes
     ----------
@@ -153,7 +186,6 @@ class WheelRailContact:
         # poses beyond the table edge by rounding (1e-9 of a cell) are accepted
         self._rounding_margin = -_EDGE_TOLERANCE * self._last_index.max()
         self._coefficients = _bilinear_coefficients(factors)
-        self._work = {}
 
     @classmethod
     def build(cls, wheel, rail, *, nominal_radius, lateral_range, roll_range, n_lateral, n_roll,
@@ -217,13 +249,6 @@ class WheelRailContact:
         return cls(table, factors, youngs_modulus=E, poisson_ratio=nu, friction_coefficient=mu,
                    spin_moment=spin_moment)  # fmt: skip
 
-    def _work_arrays(self, shape):
-        work = self._work.get(shape)
-        if work is None:
-            work = self._work[shape] = _WorkArrays(shape, self._n_roll, self._origin, self._inverse_step,
-                                                   self._last_index)
-        return work
-
     def evaluate(self, wheel_lateral, wheel_vertical, wheel_roll, rail_lateral, rail_vertical, rail_roll,
                  compliance=None):  # fmt: skip
         """Contact state of wheels posed as in :func:`dynamics.contact.geometry.wheel_rail_contact`.
@@ -269,55 +294,23 @@ class WheelRailContact:
             finite (every argument enters one of the two), naming the quantity.
         """
         shape = np.shape(wheel_lateral)
-        w = self._work_arrays(shape)
-        # relative pose (eta, zeta) = R(-rail_roll) (wheel - rail), relative roll
-        np.cos(rail_roll, out=w.cos)
-        np.sin(rail_roll, out=w.sin)
-        index = w.index
-        np.subtract(wheel_lateral, rail_lateral, out=w.offset_rows[0])
-        np.subtract(wheel_vertical, rail_vertical, out=w.offset_rows[1])
-        np.multiply(w.offset, w.cos, out=w.rotated)
-        np.multiply(w.offset_swapped, w.sin, out=w.swapped)
-        np.add(w.rotated_rows[0], w.swapped_rows[0], out=w.index_rows[0])
-        np.subtract(w.rotated_rows[1], w.swapped_rows[1], out=w.zeta)
-        np.subtract(wheel_roll, rail_roll, out=w.index_rows[1])
-        # fractional node indices; one combined check (NaN fails it too)
-        np.subtract(index, w.origin, out=index)
-        np.multiply(index, w.inverse_step, out=index)
-        np.subtract(w.last_index, index, out=w.margin)
-        np.multiply(w.margin, index, out=w.margin)
-        if not w.margin.min() >= self._rounding_margin:
-            raise self._outside(index)
-        whole = index.astype(np.intp)
-        np.subtract(index, whole, out=w.weights_uv)
-        np.multiply(w.weights_rows[1], w.weights_rows[2], out=w.weights_rows[3])
-        np.multiply(whole[0], w.n_roll, out=w.cell)
-        np.add(w.cell, whole[1], out=w.cell)
+        pose = np.empty((6, int(np.prod(shape))))
+        for row, value in zip(pose, (wheel_lateral, wheel_vertical, wheel_roll, rail_lateral, rail_vertical, rail_roll)):
+            row[:] = _flat(value, shape)
+        compliance = _EMPTY if compliance is None else _flat(compliance, shape)
         out = np.empty((_N_FIELDS,) + shape)
-        c = self._coefficients.take(w.cell.reshape(-1), axis=0)  # (contacts, 4, fields)
-        np.matmul(w.weights_matrices, c, out=out.reshape(_N_FIELDS, -1).T[:, None, :])
-        # geometry from the rail frame to the side frame; vertical interpenetration p
-        angle, separation = out[_ANGLE, ...], out[_SEPARATION, ...]
-        np.add(separation, w.zeta, out=separation)
-        np.negative(separation, out=w.p)
-        np.maximum(w.p, _ZERO, out=w.p)
-        if compliance is not None:
-            self._share_with_compliance(w.p, compliance * np.cos(angle) * out[_NORMAL_FORCE])
-        np.add(angle, rail_roll, out=angle)
-        np.power(w.p, w.exponents, out=w.powers)
-        np.multiply(out[7:], w.powers, out=out[7:])
+        outside = _evaluate_contacts(pose, compliance, self._coefficients, self._origin, self._inverse_step,
+                                     self._last_index, self._n_roll, self._rounding_margin,
+                                     out.reshape(_N_FIELDS, -1))  # fmt: skip
+        if outside >= 0:
+            raise self._outside(pose)
         return dict(zip(_FIELDS, out))
 
-    @staticmethod
-    def _share_with_compliance(p, a, n_iterations=4):
-        """Replace ``p`` in place by the Hertz approach ``s^2`` solving ``s^2 + a s^3 = p``."""
-        s = np.sqrt(p)
-        for _ in range(n_iterations):
-            s -= (s * s * (1.0 + a * s) - p) / np.maximum(s * (2.0 + 3.0 * a * s), 1e-300)
-        np.multiply(s, s, out=p)
-
-    def _outside(self, index):
-        """The error for fractional indices outside the table, naming the quantity."""
+    def _outside(self, pose):
+        """The error for poses (rows as in :func:`_evaluate_contacts`) outside the table, naming the quantity."""
+        c, s = np.cos(pose[5]), np.sin(pose[5])
+        eta = (pose[0] - pose[3]) * c + (pose[1] - pose[4]) * s
+        index = (np.array([eta, pose[2] - pose[5]]) - self._origin[:, None]) * self._inverse_step[:, None]
         lateral, roll = self.table.lateral, self.table.roll
         tolerance = _EDGE_TOLERANCE * self._last_index.max() / self._last_index
         for k, (name, unit, grid) in enumerate((("relative lateral position", "m", lateral),
@@ -359,32 +352,11 @@ class WheelRailContact:
         Kalker (1990); Shen, Hedrick & Elkins (1983); Zhai (2009).
         """
         shape = state["f11"].shape
-        w = self._work_arrays(shape)
         out = np.empty((3,) + shape)
-        Fx, Fy, Mz = out[0, ...], out[1, ...], out[2, ...]  # minus the linear forces until scaled
-        np.multiply(state["f11"], xi_x, out=Fx)
-        np.multiply(state["f22"], xi_y, out=Fy)
-        np.multiply(state["f23"], spin, out=w.temp)
-        np.add(Fy, w.temp, out=Fy)
-        beta = np.hypot(Fx, Fy, out=w.beta)
-        np.maximum(state["friction_limit"], _SMALLEST_LOAD, out=w.mu_N)  # N = 0: F = 0, beta = 0
-        np.divide(beta, w.mu_N, out=beta)
-        x = np.minimum(beta, _THREE, out=w.clipped)
-        np.maximum(beta, _THREE, out=beta)
-        minus_eps = np.multiply(x, _MINUS_NINTH, out=w.temp)
-        np.add(minus_eps, _ONE, out=minus_eps)
-        np.multiply(minus_eps, x, out=minus_eps)
-        np.subtract(minus_eps, _THREE, out=minus_eps)
-        np.divide(minus_eps, beta, out=minus_eps)
-        if self.spin_moment:
-            np.multiply(state["f33"], spin, out=Mz)
-            np.multiply(state["f23"], xi_y, out=w.clipped)
-            np.subtract(Mz, w.clipped, out=Mz)
-            np.multiply(out, minus_eps, out=out)
-        else:
-            np.multiply(out[:2], minus_eps, out=out[:2])
-            Mz[...] = 0.0
-        return Fx, Fy, Mz
+        _she_creep_forces(*(state[k].reshape(-1) for k in ("f11", "f22", "f23", "f33", "friction_limit")),
+                          _flat(xi_x, shape), _flat(xi_y, shape), _flat(spin, shape), self.spin_moment,
+                          out.reshape(3, -1))  # fmt: skip
+        return out[0, ...], out[1, ...], out[2, ...]
 
 
 def _bilinear_coefficients(factors):

@@ -284,8 +284,12 @@ def test_sampling_cache_compares_positions_by_value(values):
             np.testing.assert_array_equal(track.contact_load(x, sides, *F),
                                           Track(values, 15, 40).contact_load(x, sides, *F))  # fmt: skip
             x += 0.1  # in place
-    # the shapes by angle addition against direct sines (rounding of arguments up to ~40 pi)
+    # the shapes by rotation against direct sines (rounding of arguments up to ~40 pi), and at
+    # the production size (1440 modes: arguments up to 1440 pi, rounded to ~1e-12 in either)
     np.testing.assert_allclose(track._sines(x), np.sin(np.outer(x, track.beta)), rtol=0, atol=1e-13)
+    long = Track(values, 359, 1440)
+    x = rng.uniform(0, long.length, 8)
+    np.testing.assert_allclose(long._sines(x), np.sin(np.outer(x, long.beta)), rtol=0, atol=3e-12)
 
 
 # ---------------------------------------------------------------- receptance
