@@ -34,11 +34,65 @@ Wheel/rail coupling, for each of the eight wheels at its own track position
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
-import scipy.sparse.linalg as spla
 
 SIDE_SIGN = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # wheels: ws1 L, ws1 R, ...
 N_WHEELS = 8
+
+
+@numba.njit(cache=True)
+def _creepages(side, disp, rate, wheel_contact_y, rail_contact_y, rolling_radius, contact_angle, rail_velocity,
+               vertical_slope, lateral_slope, speed, nominal_radius, head_height, creepage, arm, lever_y):  # fmt: skip
+    """Creepages ``(xi_x, xi_y, xi_spin)`` into ``creepage`` (3, wheels), contact arms and rail levers.
+
+    Per wheel (side sign ``s``, rotations ``theta = disp[3:]``, yaw ``psi``, roll ``phi``, contact
+    angle ``delta``): contact-plane axes in the vehicle frame ``e_x = (cos psi, sin psi, 0)``,
+    ``e_n = (s sin delta sin psi, -s sin delta cos psi, cos delta)``, ``e_y = e_n x e_x``; arm from
+    the rolling-circle centre to the contact point, the wheel rolled by ``s phi``; wheel angular
+    velocity ``omega = (V / r0) (-psi, 1, phi) + theta_dot`` (spin about the rolled, yawed axle);
+    slip = wheel material point velocity ``(V, 0, 0) + d_dot + omega x arm`` minus the rail's (axis
+    velocity, roll rate times the lever, and ``V`` times the irregularity slope: module docstring,
+    item 4); ``xi = slip . (e_x, e_y) / V``, ``xi_spin = omega . e_n / V`` (Kalker 1990; Zhai 2009).
+    """
+    V, h = speed, head_height
+    spin = V / nominal_radius
+    for k in range(side.size):
+        s, psi, roll = side[k], disp[k, 5], disp[k, 3]
+        cp, sp = np.cos(psi), np.sin(psi)
+        cd, sd = np.cos(contact_angle[k]), np.sin(contact_angle[k])
+        ssd = s * sd
+        cr, sr = np.cos(s * roll), np.sin(s * roll)
+        wy, r = wheel_contact_y[k], rolling_radius[k]
+        arm_y = s * (wy * cr + r * sr)
+        arm_z = wy * sr - r * cr
+        wx = rate[k, 3] - spin * psi
+        wy_ = rate[k, 4] + spin
+        wz = rate[k, 5] + spin * roll
+        lever = s * rail_contact_y[k]
+        zd, yd, phid = rail_velocity[0, k], rail_velocity[1, k], rail_velocity[2, k]
+        slip_x = V + rate[k, 0] + wy_ * arm_z - wz * arm_y
+        slip_y = rate[k, 1] - wx * arm_z - (-yd - phid * h + V * lateral_slope[k])
+        slip_z = rate[k, 2] + wx * arm_y - (-zd + phid * lever + V * vertical_slope[k])
+        creepage[0, k] = (slip_x * cp + slip_y * sp) / V
+        creepage[1, k] = (cd * (slip_y * cp - slip_x * sp) + slip_z * ssd) / V
+        creepage[2, k] = (ssd * (wx * sp - wy_ * cp) + wz * cd) / V
+        arm[k, 0], arm[k, 1], arm[k, 2] = 0.0, arm_y, arm_z
+        lever_y[k] = lever
+
+
+@numba.njit(cache=True)
+def _contact_plane_loads(side, yaw, contact_angle, normal_force, Fx, Fy, Mz, force, moment):
+    """Force ``N e_n + Fx e_x + Fy e_y`` and spin moment ``Mz e_n`` on each wheel, vehicle frame
+    (axes as in :func:`_creepages`), into ``force`` and ``moment`` (wheels, 3)."""
+    for k in range(side.size):
+        cp, sp = np.cos(yaw[k]), np.sin(yaw[k])
+        cd, ssd = np.cos(contact_angle[k]), side[k] * np.sin(contact_angle[k])
+        N = normal_force[k]
+        force[k, 0] = N * ssd * sp + Fx[k] * cp - Fy[k] * cd * sp
+        force[k, 1] = Fx[k] * sp + Fy[k] * cd * cp - N * ssd * cp
+        force[k, 2] = N * cd + Fy[k] * ssd
+        moment[k, 0], moment[k, 1], moment[k, 2] = Mz[k] * ssd * sp, -Mz[k] * ssd * cp, Mz[k] * cd
 
 
 @dataclass(frozen=True)
@@ -131,7 +185,7 @@ class CoupledSystem:
         vv, vt = v[self.vehicle_slice], v[self.track_slice]
         disp = (self._TR @ uv).reshape(N_WHEELS, 6)
         rate = (self._TR @ vv).reshape(N_WHEELS, 6)
-        d, theta, d_dot, theta_dot = disp[:, :3], disp[:, 3:], rate[:, :3], rate[:, 3:]
+        d, theta = disp[:, :3], disp[:, 3:]
 
         x = self.positions(t)
         z_t, y_t, phi_t, zd_t, yd_t, phid_t = self.track.rail_state_at(x, self.side_index, ut, vt)
@@ -150,43 +204,14 @@ class CoupledSystem:
             compliance=None if hertz_only else self.compliance,
         )
 
-        # contact-plane axes (vehicle frame) of each wheel, yaw psi and inclination delta:
-        # e_x = (cp, sp, 0), e_n = (s sd sp, -s sd cp, cd), e_y = e_n x e_x = (-cd sp, cd cp, s sd);
-        # the vector algebra below is written out in components (eight wheels, small arrays)
-        psi, roll = theta[:, 2], theta[:, 0]
-        delta = c["contact_angle"]
-        cp, sp, cd, sd = np.cos(psi), np.sin(psi), np.cos(delta), np.sin(delta)
-        ssd = s * sd
-        # arm from the rolling-circle centre to the contact point (wheel rolled by its roll)
-        roll_side = s * roll
-        wy, r = c["wheel_contact_y"], c["rolling_radius"]
-        cr, sr = np.cos(roll_side), np.sin(roll_side)
-        arm_y = s * (wy * cr + r * sr)
-        arm_z = wy * sr - r * cr
-        # wheel angular velocity: spin V/r0 about the rolled, yawed axle (-psi, 1, roll), plus rates
-        spin = V / g.nominal_radius
-        wx = theta_dot[:, 0] - spin * psi
-        wy_ = theta_dot[:, 1] + spin
-        wz = theta_dot[:, 2] + spin * roll
-        # slip = wheel material point velocity (V + d_dot + omega x arm) minus the rail's: axis
-        # velocity, roll rate x lever, and the irregularity rate (module docstring, item 4)
-        lever_y = s * c["rail_contact_y"]
-        slip_x = V + d_dot[:, 0] + wy_ * arm_z - wz * arm_y
-        slip_y = d_dot[:, 1] - wx * arm_z - (-yd_t - phid_t * h + V * dy_irr)
-        slip_z = d_dot[:, 2] + wx * arm_y - (-zd_t + phid_t * lever_y + V * dz_irr)
-        xi_x = (slip_x * cp + slip_y * sp) / V
-        xi_y = (cd * (slip_y * cp - slip_x * sp) + slip_z * ssd) / V
-        xi_spin = (ssd * (wx * sp - wy_ * cp) + wz * cd) / V
+        creepage, arm, lever_y = np.empty((3, N_WHEELS)), np.empty((N_WHEELS, 3)), np.empty(N_WHEELS)
+        rail_velocity = np.array([zd_t, yd_t, phid_t])
+        _creepages(s, disp, rate, c["wheel_contact_y"], c["rail_contact_y"], c["rolling_radius"], c["contact_angle"],
+                   rail_velocity, dz_irr, dy_irr, V, g.nominal_radius, g.head_height, creepage, arm, lever_y)  # fmt: skip
+        xi_x, xi_y, xi_spin = creepage
         Fx, Fy, Mz = self.contact.creep_forces(c, xi_x, xi_y, xi_spin)
-        N = c["normal_force"]
-        F = np.empty((N_WHEELS, 3))
-        F[:, 0] = N * ssd * sp + Fx * cp - Fy * cd * sp
-        F[:, 1] = Fx * sp + Fy * cd * cp - N * ssd * cp
-        F[:, 2] = N * cd + Fy * ssd
-        M = np.empty((N_WHEELS, 3))
-        M[:, 0], M[:, 1], M[:, 2] = Mz * ssd * sp, -Mz * ssd * cp, Mz * cd
-        arm = np.zeros((N_WHEELS, 3))
-        arm[:, 1], arm[:, 2] = arm_y, arm_z
+        F, M = np.empty((N_WHEELS, 3)), np.empty((N_WHEELS, 3))
+        _contact_plane_loads(s, theta[:, 2], c["contact_angle"], c["normal_force"], Fx, Fy, Mz, F, M)
         c.update(
             position=x, arm=arm, force=F, moment=M,
             creepage_longitudinal=xi_x, creepage_lateral=xi_y, creepage_spin=xi_spin,
@@ -253,7 +278,7 @@ class CoupledSystem:
         n = K.shape[0]
         saddle = np.block([[K, C.T], [C, np.zeros((N_WHEELS, N_WHEELS))]])
         if self.track.n_dof:
-            solve_track = spla.factorized(self.track.stiffness_matrix().tocsc())
+            solve_track = self.track.static_solver()
         else:  # rigid track
             def solve_track(f):
                 return f

@@ -96,7 +96,8 @@ Interface (used by the coupled system)
   sleepers form a DST-I matrix, see :meth:`Track.at_sleepers`; about 80 us at the production
   size, see ``benchmarks/bench_track.py``);
 * ``max_frequency`` [Hz]: highest natural frequency of the undamped retained model;
-* ``static_deflection(x, side, Fz, Fy=0, Mx=0)`` -> ``u`` with ``K u = f``;
+* ``static_deflection(x, side, Fz, Fy=0, Mx=0)`` -> ``u`` with ``K u = f``, by
+  ``static_solver()`` (matrix-free conjugate gradients);
 * ``rail_state_at(x, side, u, v)`` -> ``(z, y, phi, z_dot, y_dot, phi_dot)`` of the rail axis;
 * ``contact_load(x, side, Fz, Fy, Mx, out=None)`` -> generalised force (adjoint of
   ``rail_state_at``: ``Fz z + Fy y + Mx phi = f . u``); both keep the sine shapes of the last
@@ -734,8 +735,49 @@ class Track:
         Parameters as for :meth:`contact_load`; the track state is measured from its
         equilibrium under its own weight, so only the wheel loads enter.
         """
-        f = self.contact_load(x, side, Fz, Fy, Mx)
-        return spla.spsolve(self.stiffness_matrix(), f)
+        return self.static_solver()(self.contact_load(x, side, Fz, Fy, Mx))
+
+    def stiffness_diagonal(self):
+        """Diagonal of :meth:`stiffness_matrix`, without assembling the matrix."""
+        B, k, _ = self._springs()
+        return self._rail_stiffness().diagonal() + B.multiply(B).T @ k
+
+    def static_solver(self, rtol=1e-12):
+        """Function ``f -> u`` solving ``K u = f`` [N, N m, modal units -> m, rad, modal].
+
+        Conjugate gradients on the matrix-free :meth:`internal_force` (``K u`` at zero velocity)
+        with the diagonal of ``K`` as preconditioner, to a residual ``rtol |f|`` (checked on the
+        true residual, within a factor 10): about 70
+        iterations of one ``internal_force`` each at the production size (230 m, 11 000 DOFs),
+        milliseconds against about 10 s to assemble and factorise the sparse ``K`` (whose
+        rail/sleeper blocks are dense). ``K`` is positive definite for a supported track.
+
+        Raises
+        ------
+        RuntimeError
+            No convergence in ``n_dof`` iterations (a singular or ill-conditioned support), or a
+            true residual above ``10 rtol``.
+        """
+        zero = np.zeros(self.n_dof)
+        shape = (self.n_dof, self.n_dof)
+        K = spla.LinearOperator(shape, matvec=lambda u: self.internal_force(np.ravel(u), zero), dtype=float)
+        inverse_diagonal = 1.0 / self.stiffness_diagonal()
+        preconditioner = spla.LinearOperator(shape, matvec=lambda r: inverse_diagonal * np.ravel(r), dtype=float)
+
+        def solve(f):
+            u, info = spla.cg(K, f, rtol=rtol, atol=0.0, M=preconditioner, maxiter=self.n_dof)
+            # the true residual: CG's recursive one can fall below rounding
+            residual = np.linalg.norm(f - K @ u) / max(np.linalg.norm(f), np.finfo(float).tiny)
+            if info != 0 or not residual <= 10.0 * rtol:
+                raise RuntimeError(
+                    f"Track static solution: conjugate gradients did not reach the relative residual "
+                    f"{rtol:g} in {self.n_dof} iterations (reached {residual:.3g}); the track "
+                    f"stiffness is singular or ill-conditioned: check the pad, ballast and subgrade "
+                    f"stiffnesses"
+                )  # fmt: skip
+            return u
+
+        return solve
 
     # ------------------------------------------------------------------ moving contact points
     def _sampled_shapes(self, x, side):

@@ -55,6 +55,8 @@ vertical interpenetration); Johnson (1985), Contact Mechanics, section 4.2 (Hert
 (1990) and Shen, Hedrick & Elkins (1983) (creep forces, see :mod:`dynamics.contact.creep`).
 """
 
+import math
+
 import numba
 import numpy as np
 
@@ -294,10 +296,15 @@ class WheelRailContact:
             finite (every argument enters one of the two), naming the quantity.
         """
         shape = np.shape(wheel_lateral)
-        pose = np.empty((6, int(np.prod(shape))))
+        pose = np.empty((6, math.prod(shape)))
         for row, value in zip(pose, (wheel_lateral, wheel_vertical, wheel_roll, rail_lateral, rail_vertical, rail_roll)):
-            row[:] = _flat(value, shape)
-        compliance = _EMPTY if compliance is None else _flat(compliance, shape)
+            row[:] = np.reshape(value, -1) if np.shape(value) == shape else _flat(value, shape)
+        if compliance is None:
+            compliance = _EMPTY
+        elif np.ndim(compliance) == 0:
+            compliance = np.full(pose.shape[1], float(compliance))
+        else:
+            compliance = _flat(compliance, shape)
         out = np.empty((_N_FIELDS,) + shape)
         outside = _evaluate_contacts(pose, compliance, self._coefficients, self._origin, self._inverse_step,
                                      self._last_index, self._n_roll, self._rounding_margin,

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import scipy.linalg
+import scipy.sparse.linalg
 from scipy.integrate import solve_ivp
 
 from dynamics.parameters import ParameterError, load_parameter_set
@@ -165,6 +166,25 @@ def test_static_deflection_against_beam_on_elastic_foundation(values, branches):
     np.testing.assert_allclose([above_sleeper, mid_span], w_winkler, rtol=0.06)
     assert np.mean(w) > w_winkler  # both corrections soften the track
 
+
+
+@pytest.mark.parametrize("branches", BRANCHES)
+def test_static_solver_against_the_sparse_direct_solution(values, branches):
+    """The matrix-free conjugate gradients against a sparse LU solve of the assembled K."""
+    track = Track(values, 47, 4 * 48, timoshenko_branches=branches)  # aliased modes, as in production
+    x = np.array([10.0, 10.0, 12.5, 12.5, 19.97, 19.97])
+    side = np.tile([0, 1], 3)
+    f = track.contact_load(x, side, np.full(6, 7e4), np.array([3e3, -2e3, 1e3, 0.0, 5e2, -5e2]), np.full(6, 80.0))
+    direct = scipy.sparse.linalg.spsolve(track.stiffness_matrix(), f)
+    np.testing.assert_allclose(track.static_solver()(f), direct, rtol=0, atol=1e-10 * np.abs(direct).max())
+    np.testing.assert_allclose(track.stiffness_diagonal(), track.stiffness_matrix().diagonal(), rtol=1e-14)
+
+
+def test_static_solver_reports_lost_convergence(values):
+    track = Track(values, 15, 32)
+    f = track.contact_load([4.0], [0], [7e4], [1e3], [0.0])
+    with pytest.raises(RuntimeError, match=r"did not reach the relative residual 1e-30 in \d+ iterations \(reached"):
+        track.static_solver(rtol=1e-30)(f)  # below rounding: cannot converge
 
 # ---------------------------------------------------------------- force evaluation and energy
 @pytest.mark.parametrize("branches", BRANCHES)
