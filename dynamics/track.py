@@ -198,6 +198,66 @@ def _rotated_sines(theta, block, out):
                 s[p], c[p] = s[p] * c1[p] + c[p] * s1[p], c[p] * c1[p] - s[p] * s1[p]
 
 
+@numba.njit(cache=True)
+def _sample_rails(ru, rv, six_rows, rail_rows, amp, S, out):
+    """``out[q, p] = sum_k amp[r, k] ru[r', k] S[p, k]`` (and ``out[3 + q, p]`` with ``rv``) for
+    the field ``q`` (w, v, phi) of each point's side: ``r = six_rows[q, p]``, ``r' = rail_rows[q, p]``."""
+    for p in range(S.shape[0]):
+        for q in range(3):
+            r, rr = six_rows[q, p], rail_rows[q, p]
+            a, b = 0.0, 0.0
+            for k in range(S.shape[1]):
+                w = amp[r, k] * S[p, k]
+                a += w * ru[rr, k]
+                b += w * rv[rr, k]
+            out[q, p], out[3 + q, p] = a, b
+
+
+@numba.njit(cache=True)
+def _load_rails(loads, six_rows, rail_rows, amp, S, fr):
+    """``fr[r', k] += loads[q, p] amp[r, k] S[p, k]``: the adjoint of :func:`_sample_rails`."""
+    for p in range(S.shape[0]):
+        for q in range(3):
+            r, rr, load = six_rows[q, p], rail_rows[q, p], loads[q, p]
+            for k in range(S.shape[1]):
+                fr[rr, k] += load * amp[r, k] * S[p, k]
+
+
+@numba.njit(cache=True)
+def _sleeper_forces(us, vs, gain, pad_reaction, pads, fs):
+    """Forces of the springs at each sleeper ``j`` (block states ``us[:, j]``, ``vs[:, j]``).
+
+    With ``g = gain (u_j, v_j)`` (:meth:`Track._sleeper_gains`): the pad forces on the rails
+    ``pads[:, j] += g[:6]`` (their rail side is already in ``pads``), the sleeper-block forces
+    ``fs[:, j] = pad_reaction pads[:, j] + g[6:11]``, and the ballast shear springs between
+    neighbours, ``g[11:13](j) - g[11:13](j - 1)``, on the two ballast blocks of each.
+    """
+    n_sleepers = us.shape[1]
+    y = np.empty(10)
+    g = np.empty(13)
+    previous = np.empty(2)
+    for j in range(n_sleepers):
+        y[:5], y[5:] = us[:, j], vs[:, j]
+        for i in range(13):
+            acc = 0.0
+            for m in range(10):
+                acc += gain[i, m] * y[m]
+            g[i] = acc
+        for i in range(6):
+            pads[i, j] += g[i]
+        for i in range(5):
+            acc = g[6 + i]
+            for m in range(6):
+                acc += pad_reaction[i, m] * pads[m, j]
+            fs[i, j] = acc
+        if j > 0:
+            for side in range(2):
+                shear = g[11 + side] - previous[side]
+                fs[3 + side, j - 1] -= shear
+                fs[3 + side, j] += shear
+        previous[0], previous[1] = g[11], g[12]
+
+
 def check_track_values(values):
     """Raise :class:`ParameterError` unless every entry of :data:`TRACK_KEYS` is present and valid.
 
@@ -419,14 +479,6 @@ class Track:
         # rows of the rail block (n_rail_rows, n) that are sampled at sleepers and contacts, in
         # the order w_L, w_R, v_L, v_R, phi_L, phi_R
         self._sampled_rows = np.array([0, 2, 4, 5, 6, 7]) if both else np.arange(6)
-        # the same as contiguous blocks of the state vector: (state slice, rows of the six)
-        sl = self.slices
-        rest = slice(sl["rail_lateral_left"].start, sl["rail_roll_right"].stop)
-        if both:
-            self._sampled_blocks = ((sl["rail_vertical_left"], slice(0, 1)),
-                                    (sl["rail_vertical_right"], slice(1, 2)), (rest, slice(2, 6)))  # fmt: skip
-        else:
-            self._sampled_blocks = ((slice(0, rest.stop), slice(0, 6)),)
 
         m_sleeper = 2.0 * p["sleeper_half_mass"]
         mass = np.ones(self.n_dof)
@@ -444,7 +496,6 @@ class Track:
         amp[2:4] = self._a_w
         amp[4:6] = self._a_phi
         self._amp6 = amp
-        self._amp12 = np.vstack([amp, amp])
         k_pad, c_pad = self._pad_constants()
         self._pad_k_gain = 0.5 * k_pad[:, None] * amp
         self._pad_c_gain = 0.5 * c_pad[:, None] * amp
@@ -510,16 +561,9 @@ class Track:
         pads = scipy.fft.dst(pads, type=1, axis=-1)  # rail side of the pad forces
 
         block = self._sleeper_block
-        Y = np.concatenate((u[block], v[block])).reshape(10, N)
-        G = self._sleeper_gain @ Y
-        pads += G[:6]  # pad forces on the rails
         f = np.empty(self.n_dof)
-        fs = f[block].reshape(5, N)
-        np.matmul(self._pad_reaction, pads, out=fs)
-        fs += G[6:11]
-        shear = np.diff(G[11:13], axis=1)  # ballast shear spring forces between neighbours
-        fs[3:5, :-1] -= shear
-        fs[3:5, 1:] += shear
+        _sleeper_forces(u[block].reshape(5, N), v[block].reshape(5, N), self._sleeper_gain, self._pad_reaction, pads,
+                        f[block].reshape(5, N))  # fmt: skip
 
         fr = f[: nr * n].reshape(nr, n)
         np.multiply(self._K_rail_rows, ru, out=fr)
@@ -783,12 +827,12 @@ class Track:
     def _sampled_shapes(self, x, side):
         """Sine shapes and row indices at the points ``x`` on rails ``side``, cached.
 
-        Returns ``(S, rows, points)``: ``S = sin(beta_k x_p)`` (points, n_modes); per point, the
-        rows of the six sampled rail rows (w, v, phi of its side), shape (3, points); and
-        ``arange(points)``. The last
-        ``(x, side)`` is kept and compared by value, so the two calls of a time step
-        (:meth:`rail_state_at`, then :meth:`contact_load` at the same points) evaluate the sines
-        once; the side indices are kept while ``side`` stays the same.
+        Returns ``(S, six_rows, rail_rows)``: ``S = sin(beta_k x_p)`` (points, n_modes); per
+        point the rows (w, v, phi of its side) among the six sampled rows, shape (3, points), and
+        the same rows of the rail block of the state. The last ``(x, side)`` is kept and compared
+        by value, so the two calls of a time step (:meth:`rail_state_at`, then
+        :meth:`contact_load` at the same points) evaluate the sines once; the row indices are
+        kept while ``side`` stays the same.
         """
         x = np.atleast_1d(np.asarray(x, dtype=float))
         key = self._sampling_key
@@ -799,12 +843,12 @@ class Track:
         if x.size and not (x.min() >= 0.0 and x.max() <= self.length):  # also refuses NaN
             raise ValueError(f"Track: contact positions must lie in [0, {self.length}] m, got {x}")
         if same_side:
-            rows, points = self._sampling[1:]
+            rows = self._sampling[1:]
         else:
-            rows = 2 * np.arange(3)[:, None] + self._side_index(side, x.size)[None, :]
-            points = np.arange(x.size)
+            six_rows = 2 * np.arange(3)[:, None] + self._side_index(side, x.size)[None, :]
+            rows = (six_rows, self._sampled_rows[six_rows])
         self._sampling_key = (x.copy(), np.array(side, copy=True))
-        self._sampling = (self._sines(x), rows, points)
+        self._sampling = (self._sines(x), *rows)
         return self._sampling
 
     def _sines(self, x):
@@ -833,19 +877,20 @@ class Track:
     def rail_state_at(self, x, side, u, v):
         """Rail displacement and velocity at points ``x`` [m] on rails ``side``.
 
-        One product of the sampled shapes with the six sampled rail rows of ``u`` and ``v``.
+        Per point, the sums over the modes of its side's rows of ``u`` and ``v`` times the sampled
+        shapes (:func:`_sample_rails`).
 
         Returns
         -------
         z, y, phi, z_dot, y_dot, phi_dot : arrays (points,) [m, m, rad, m s-1, m s-1, rad s-1]
             Vertical (downward), lateral (to the right) and roll of the rail axis.
         """
-        S, rows, points = self._sampled_shapes(x, side)
-        X = np.concatenate([w[sl] for w in (u, v) for sl, _ in self._sampled_blocks])
-        X = X.reshape(12, self.n_modes)
-        X *= self._amp12
-        T = (X @ S.T).reshape(2, 6, -1)  # u, v; rows w_L w_R v_L v_R phi_L phi_R; points
-        return tuple(T[:, rows, points].reshape(6, -1))
+        S, six_rows, rail_rows = self._sampled_shapes(x, side)
+        rows = self._n_rail_rows * self.n_modes
+        out = np.empty((6, S.shape[0]))
+        _sample_rails(u[:rows].reshape(-1, self.n_modes), v[:rows].reshape(-1, self.n_modes), six_rows, rail_rows,
+                      self._amp6, S, out)  # fmt: skip
+        return tuple(out)
 
     def contact_load(self, x, side, Fz, Fy, Mx, out=None):
         """Generalised force of point loads on the rails (adjoint of :meth:`rail_state_at`).
@@ -860,17 +905,11 @@ class Track:
         out : array (n_dof,), optional
             Added to in place and returned.
         """
-        S, rows, points = self._sampled_shapes(x, side)
-        npt = S.shape[0]
-        loads = np.empty((3, npt))
+        S, six_rows, rail_rows = self._sampled_shapes(x, side)
+        loads = np.empty((3, S.shape[0]))
         loads[0], loads[1], loads[2] = Fz, Fy, Mx
-        W = np.zeros((6, npt))  # load of each point on the six sampled rail rows
-        W[rows, points] = loads
-        R = W @ S
-        R *= self._amp6
         f = np.zeros(self.n_dof) if out is None else out
-        for state, sampled in self._sampled_blocks:
-            f[state] += R[sampled].ravel()
+        _load_rails(loads, six_rows, rail_rows, self._amp6, S, f[: self._n_rail_rows * self.n_modes].reshape(-1, self.n_modes))
         return f
 
 
