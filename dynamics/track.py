@@ -183,22 +183,17 @@ def _unfold_add(B, rows, gain, bins, signs, out):
 
 
 @numba.njit(cache=True)
-def _rotated_sines(theta, block, out):
+def _rotated_sines(theta, out):
     """``out[p, k - 1] = sin(k theta[p])`` for k = 1 ... out.shape[1] by rotations (see :meth:`Track._sines`)."""
-    n = out.shape[1]
     c1, s1 = np.cos(theta), np.sin(theta)
-    c, s = np.empty_like(theta), np.empty_like(theta)
-    for start in range(0, n + 1, block):
+    c, s = c1.copy(), s1.copy()
+    for k in range(out.shape[1]):
         for p in range(theta.size):
-            c[p], s[p] = np.cos(start * theta[p]), np.sin(start * theta[p])
-        for k in range(start, min(start + block, n + 1)):
-            for p in range(theta.size):
-                if k >= 1:
-                    out[p, k - 1] = s[p]
-                s[p], c[p] = s[p] * c1[p] + c[p] * s1[p], c[p] * c1[p] - s[p] * s1[p]
+            out[p, k] = s[p]
+            s[p], c[p] = s[p] * c1[p] + c[p] * s1[p], c[p] * c1[p] - s[p] * s1[p]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath={"reassoc", "contract"})  # vectorised sums; NaN and inf kept
 def _sample_rails(ru, rv, six_rows, rail_rows, amp, S, out):
     """``out[q, p] = sum_k amp[r, k] ru[r', k] S[p, k]`` (and ``out[3 + q, p]`` with ``rv``) for
     the field ``q`` (w, v, phi) of each point's side: ``r = six_rows[q, p]``, ``r' = rail_rows[q, p]``."""
@@ -835,10 +830,13 @@ class Track:
         kept while ``side`` stays the same.
         """
         x = np.atleast_1d(np.asarray(x, dtype=float))
+        side_array = np.asarray(side)
+        # keys by value: the bytes (and shape, type) of the positions and of the sides
+        x_key = (x.shape, x.tobytes())
+        side_key = (side_array.shape, side_array.dtype.str, side_array.tobytes())
         key = self._sampling_key
-        same_side = (key is not None and x.shape == key[0].shape
-                     and np.shape(side) == key[1].shape and bool((key[1] == side).all()))  # fmt: skip
-        if same_side and bool((x == key[0]).all()):
+        same_side = key is not None and key[1] == side_key and key[0][0] == x.shape
+        if same_side and key[0] == x_key:
             return self._sampling
         if x.size and not (x.min() >= 0.0 and x.max() <= self.length):  # also refuses NaN
             raise ValueError(f"Track: contact positions must lie in [0, {self.length}] m, got {x}")
@@ -847,20 +845,20 @@ class Track:
         else:
             six_rows = 2 * np.arange(3)[:, None] + self._side_index(side, x.size)[None, :]
             rows = (six_rows, self._sampled_rows[six_rows])
-        self._sampling_key = (x.copy(), np.array(side, copy=True))
+        self._sampling_key = (x_key, side_key)
         self._sampling = (self._sines(x), *rows)
         return self._sampling
 
     def _sines(self, x):
         """``sin(k theta_p)``, ``theta_p = pi x_p / L``, k = 1 ... n_modes, (points, n_modes).
 
-        By rotation, ``sin((k + 1) theta) = sin(k theta) cos(theta) + cos(k theta) sin(theta)``,
-        restarted from ``sin`` and ``cos`` of ``j B theta`` every ``B ~ sqrt(n)`` modes
-        (:func:`_rotated_sines`): ``2 n / B`` sine evaluations per point instead of ``n``, with
-        rounding errors of order ``B`` eps (tested against ``np.sin`` to 1e-12).
+        By rotation, ``sin((k + 1) theta) = sin(k theta) cos(theta) + cos(k theta) sin(theta)``
+        (and the same for the cosine; :func:`_rotated_sines`): two sine evaluations per point
+        instead of ``n``. Rounding grows like ``k eps``: 8e-14 at 1536 modes, below the
+        rounding of the argument ``k theta`` of a direct evaluation (tested against ``np.sin``).
         """
         out = np.empty((x.size, self.n_modes))
-        _rotated_sines(x * (np.pi / self.length), int(np.ceil(np.sqrt(self.n_modes + 1))), out)
+        _rotated_sines(x * (np.pi / self.length), out)
         return out
 
     def _side_index(self, side, count):

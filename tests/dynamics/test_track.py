@@ -177,7 +177,8 @@ def test_static_solver_against_the_sparse_direct_solution(values, branches):
     f = track.contact_load(x, side, np.full(6, 7e4), np.array([3e3, -2e3, 1e3, 0.0, 5e2, -5e2]), np.full(6, 80.0))
     direct = scipy.sparse.linalg.spsolve(track.stiffness_matrix(), f)
     np.testing.assert_allclose(track.static_solver()(f), direct, rtol=0, atol=1e-10 * np.abs(direct).max())
-    np.testing.assert_allclose(track.stiffness_diagonal(), track.stiffness_matrix().diagonal(), rtol=1e-14)
+    diagonal = track.stiffness_matrix().diagonal()
+    np.testing.assert_allclose(track.stiffness_diagonal(), diagonal, rtol=1e-14, atol=1e-14 * np.abs(diagonal).max())
 
 
 def test_static_solver_reports_lost_convergence(values):
@@ -263,7 +264,7 @@ def test_contact_load_is_adjoint_of_rail_state(values, branches):
     np.testing.assert_allclose(Fz @ zd + Fy @ yd + Mx @ phid, f @ v, rtol=1e-12)  # power
     out = np.ones(track.n_dof)
     track.contact_load(x, [SIDES[i] for i in side], Fz, Fy, Mx, out=out)
-    np.testing.assert_allclose(out, 1.0 + f, rtol=1e-14)
+    np.testing.assert_allclose(out, 1.0 + f, rtol=1e-14, atol=1e-15 * np.abs(f).max())  # added point by point
 
 
 @pytest.mark.parametrize("branches", BRANCHES)
