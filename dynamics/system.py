@@ -246,7 +246,9 @@ class CoupledSystem:
         uv, vv = u[self.vehicle_slice], v[self.vehicle_slice]
         a = np.empty(self.n_dof)
         a[self.vehicle_slice] = (veh.gravity + f_vehicle - veh.K @ uv - veh.C @ vv) / veh.mass
-        a[self.track_slice] = (f_track - self.track.internal_force(u[self.track_slice], v[self.track_slice])) / self.track.mass
+        a_track = a[self.track_slice]
+        np.subtract(f_track, self.track.internal_force(u[self.track_slice], v[self.track_slice]), out=a_track)
+        a_track /= self.track.mass
         return a
 
     # ------------------------------------------------------------------ statics

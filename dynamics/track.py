@@ -220,37 +220,38 @@ def _load_rails(loads, six_rows, rail_rows, amp, S, fr):
 
 @numba.njit(cache=True)
 def _sleeper_forces(us, vs, gain, pad_reaction, pads, fs):
-    """Forces of the springs at each sleeper ``j`` (block states ``us[:, j]``, ``vs[:, j]``).
+    """Forces of the springs at the sleepers ``j`` (block states ``us[:, j]``, ``vs[:, j]``).
 
-    With ``g = gain (u_j, v_j)`` (:meth:`Track._sleeper_gains`): the pad forces on the rails
-    ``pads[:, j] += g[:6]`` (their rail side is already in ``pads``), the sleeper-block forces
-    ``fs[:, j] = pad_reaction pads[:, j] + g[6:11]``, and the ballast shear springs between
-    neighbours, ``g[11:13](j) - g[11:13](j - 1)``, on the two ballast blocks of each.
+    With ``G = gain (us; vs)`` (:meth:`Track._sleeper_gains`, the same at every sleeper): the pad
+    forces on the rails ``pads += G[:6]`` (their rail side is already in ``pads``), the
+    sleeper-block forces ``fs = pad_reaction pads + G[6:11]``, and the ballast shear springs
+    between neighbours, ``G[11:13, j] - G[11:13, j - 1]``, on the two ballast blocks of each.
+    Loops over the sleepers innermost (vectorised).
     """
     n_sleepers = us.shape[1]
-    y = np.empty(10)
-    g = np.empty(13)
-    previous = np.empty(2)
-    for j in range(n_sleepers):
-        y[:5], y[5:] = us[:, j], vs[:, j]
-        for i in range(13):
-            acc = 0.0
-            for m in range(10):
-                acc += gain[i, m] * y[m]
-            g[i] = acc
-        for i in range(6):
-            pads[i, j] += g[i]
-        for i in range(5):
-            acc = g[6 + i]
-            for m in range(6):
-                acc += pad_reaction[i, m] * pads[m, j]
-            fs[i, j] = acc
-        if j > 0:
-            for side in range(2):
-                shear = g[11 + side] - previous[side]
-                fs[3 + side, j - 1] -= shear
-                fs[3 + side, j] += shear
-        previous[0], previous[1] = g[11], g[12]
+    G = np.zeros((gain.shape[0], n_sleepers))
+    for i in range(gain.shape[0]):
+        for m in range(us.shape[0]):
+            a, b = gain[i, m], gain[i, us.shape[0] + m]
+            if a != 0.0 or b != 0.0:
+                for j in range(n_sleepers):
+                    G[i, j] += a * us[m, j] + b * vs[m, j]
+    for i in range(6):
+        for j in range(n_sleepers):
+            pads[i, j] += G[i, j]
+    for i in range(5):
+        for j in range(n_sleepers):
+            fs[i, j] = G[6 + i, j]
+        for m in range(6):
+            a = pad_reaction[i, m]
+            if a != 0.0:
+                for j in range(n_sleepers):
+                    fs[i, j] += a * pads[m, j]
+    for side in range(2):
+        for j in range(1, n_sleepers):
+            shear = G[11 + side, j] - G[11 + side, j - 1]
+            fs[3 + side, j - 1] -= shear
+            fs[3 + side, j] += shear
 
 
 def check_track_values(values):
