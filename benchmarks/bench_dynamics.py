@@ -3,8 +3,10 @@
 Builds the 500 km/h harmonic case of ``workflow/config/config.yaml`` at the production time step
 and on the production track section (long enough for the case's lead-in and duration), rigid and
 elastic wheelsets in the same run (the elastic modes come from a coarse FE solution of
-the configured wheelset), integrates ``--duration`` simulated seconds of each and prints the rate,
-the peak resident memory and where the time goes (cProfile, top functions), with the machine.
+the configured wheelset), integrates ``--duration`` simulated seconds of each ``--repeat`` times
+and prints the median rate and each run's, the peak resident memory and where the time goes
+(cProfile, top functions), with the machine. Setup includes the compilation of the numba kernels
+when their cache (``__pycache__``) is empty.
 
 Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_dynamics.py [--duration 0.2]``
 """
@@ -37,6 +39,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=0.2, help="simulated seconds per model")
     parser.add_argument("--case", default="harmonic_v500")
+    parser.add_argument("--repeat", type=int, default=3, help="runs per model; the median rate is reported")
     args = parser.parse_args()
     config = yaml.safe_load((REPOSITORY / "workflow/config/config.yaml").read_text())
     values = {k: load_parameter_set(REPOSITORY / config["parameters"][k]).values
@@ -65,15 +68,19 @@ def main():
                       contact_values=values["contact"], wheelset_values=values["wheelset"], wheel=wheel, rail=rail,
                       wheelset_modes=modes, model=model)  # fmt: skip
         setup = time.perf_counter() - start
-        start = time.perf_counter()
-        run(built, settings)
-        wall = time.perf_counter() - start
+        walls = []
+        for _ in range(args.repeat):  # the machine's speed varies from run to run: several runs, the median
+            start = time.perf_counter()
+            run(built, settings)
+            walls.append(time.perf_counter() - start)
+        wall = float(np.median(walls))
         simulated = settings["lead_in"] + args.duration
         steps = int(round(simulated / built["time_step"]))
         rates[model] = wall / simulated
         print(f"\n{model}: {built['system'].n_dof} DOFs, track {built['track'].length:.0f} m, dt {built['time_step']:g} s, "
-              f"setup {setup:.1f} s; {wall:.1f} s wall for {simulated:.2f} s simulated = "
-              f"{rates[model]:.1f} wall s per simulated s ({wall / steps * 1e6:.0f} us per step)")  # fmt: skip
+              f"setup {setup:.1f} s; median {wall:.1f} s wall for {simulated:.2f} s simulated = "
+              f"{rates[model]:.1f} wall s per simulated s ({wall / steps * 1e6:.0f} us per step); "
+              f"the {len(walls)} runs: {', '.join(f'{w / simulated:.1f}' for w in walls)} wall s per simulated s")  # fmt: skip
         profile = cProfile.Profile()
         profile.enable()
         for k in range(2000):  # where the time goes: the acceleration function, profiled

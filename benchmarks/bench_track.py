@@ -1,7 +1,8 @@
 """Cost per time step of the track model at the production size, and its explicit time-step bound.
 
 Production size: a section long enough for a 1.2 s run at 500 km/h plus the vehicle (extreme
-axles 2 (8.75 + 1.25) m apart) and the 20 m end margins of ``required_length``: 377 sleepers.
+axles 2 (8.75 + 1.25) m apart) and the 20 m end margins of ``required_length``: 383 sleepers
+(the next count above 377 whose bay count, 384, is 5-smooth: ``n_sleepers_for_length``).
 For both vertical rail fields (``timoshenko_branches`` "both" and "lower") and 1, 2 and 4 modes
 per bay it prints the cost of ``Track.internal_force``, of the ``rail_state_at`` +
 ``contact_load`` pair at eight wheel positions that move every step (as the coupled model calls

@@ -93,8 +93,9 @@ Interface (used by the coupled system)
   then ``sleeper_vertical, sleeper_lateral, sleeper_roll, ballast_left, ballast_right``
   (``N`` each) in both cases;
 * ``internal_force(u, v)`` -> ``K u + C v`` (O(n + N log N): the sine modes sampled at the
-  sleepers form a DST-I matrix, see :meth:`Track.at_sleepers`; about 80 us at the production
-  size, see ``benchmarks/bench_track.py``);
+  sleepers form a DST-I matrix, see :meth:`Track.at_sleepers`; the per-mode and per-sleeper
+  loops are compiled (numba); about 70 us at the production size, see
+  ``benchmarks/bench_track.py``);
 * ``max_frequency`` [Hz]: highest natural frequency of the undamped retained model;
 * ``static_deflection(x, side, Fz, Fy=0, Mx=0)`` -> ``u`` with ``K u = f``, by
   ``static_solver()`` (matrix-free conjugate gradients);
