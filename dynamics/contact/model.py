@@ -121,10 +121,8 @@ def _evaluate_contacts(pose, compliance, coefficients, origin, inverse_step, las
                 root -= (root * root * (1.0 + a * root) - p) / max(root * (2.0 + 3.0 * a * root), 1e-300)
             p = root * root
         out[_ANGLE, i] += pose[5, i]
-        root = np.sqrt(p)
         for f in range(_N_GEOMETRY, n_fields):
-            power = _POWERS[f - _N_GEOMETRY]
-            out[f, i] *= root if power == 0.5 else (p if power == 1.0 else (p * root if power == 1.5 else p * p))
+            out[f, i] *= p ** _POWERS[f - _N_GEOMETRY]
     return -1
 
 
@@ -298,7 +296,7 @@ class WheelRailContact:
         shape = np.shape(wheel_lateral)
         pose = np.empty((6, math.prod(shape)))
         for row, value in zip(pose, (wheel_lateral, wheel_vertical, wheel_roll, rail_lateral, rail_vertical, rail_roll)):
-            row[:] = np.reshape(value, -1) if np.shape(value) == shape else _flat(value, shape)
+            row[:] = _flat(value, shape)
         if compliance is None:
             compliance = _EMPTY
         elif np.ndim(compliance) == 0:
