@@ -2,9 +2,10 @@
 
 The force is measured by least squares as the amplitudes of its components at the passing
 frequency v / lambda (117.7 Hz, the study's quantity) and at the sleeper-passing frequency v / d
-(231.5 Hz). Measured: passing amplitude 8243 / 8233 / 8211 / 8205 N with 1 / 2 / 4 / 6 modes
-per bay; sleeper passing 28 / 1126 / 1669 / 1671 N: one mode per bay cannot represent the rail's
-deflection between sleepers, four can.
+(231.5 Hz). Measured: passing amplitude 8242 / 8232 / 8209 / 8202 N with 1 / 2 / 4 / 6 modes
+per bay; sleeper passing 26 / 1126 / 1672 / 1675 N: one mode per bay cannot represent the rail's
+deflection between sleepers, four can. Halving the case's 25 us step: 8208.9 -> 8208.7 N and
+1672.0 -> 1671.7 N.
 """
 
 from pathlib import Path
@@ -21,11 +22,15 @@ REPOSITORY = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((REPOSITORY / "workflow" / "config" / "config.yaml").read_text())
 
 
-def force_components(**settings):
+CASE = CONFIG["cases"]["harmonic_v500"]
+TIME_STEP = CASE.get("time_step", CONFIG["dynamics"]["time_step"])  # the production step of the case
+
+
+def force_components(time_step=TIME_STEP, **settings):
     """Amplitudes [N] of the front-left vertical force at v / lambda and at v / d."""
     values = {k: load_parameter_set(REPOSITORY / CONFIG["parameters"][k]).values
               for k in ("vehicle", "track", "contact", "wheelset")}  # fmt: skip
-    case = dict(CONFIG["cases"]["harmonic_v500"], duration=0.3)
+    case = dict(CASE, duration=0.3, time_step=time_step)  # a case's own step overrides dynamics.time_step
     settings = {**CONFIG["dynamics"], "lead_in": 0.1, **settings}
     built = build("convergence", case, settings, vehicle_values=values["vehicle"], track_values=values["track"],
                   contact_values=values["contact"], wheelset_values=values["wheelset"],
@@ -41,8 +46,7 @@ def force_components(**settings):
 
 @pytest.mark.slow
 def test_time_step_halving_changes_the_force_amplitude_by_less_than_one_percent():
-    dt = CONFIG["dynamics"]["time_step"]
-    coarse, fine = force_components(time_step=dt), force_components(time_step=dt / 2)
+    coarse, fine = force_components(time_step=TIME_STEP), force_components(time_step=TIME_STEP / 2)
     np.testing.assert_allclose(coarse, fine, rtol=0.01)
 
 
@@ -51,8 +55,8 @@ def test_more_track_modes_change_the_force_amplitude_by_less_than_two_percent():
     # the passing component halving the modes per bay (2 -> 4), the sleeper-passing one going
     # from 4 to 6 (8 would need dt < 9 us); more modes raise the highest track frequency
     n = CONFIG["dynamics"]["track_modes_per_bay"]
-    base = force_components(track_modes_per_bay=n, time_step=2.5e-5)
-    half = force_components(track_modes_per_bay=n // 2, time_step=2.5e-5)
+    base = force_components(track_modes_per_bay=n)
+    half = force_components(track_modes_per_bay=n // 2)
     more = force_components(track_modes_per_bay=n + 2, time_step=1.5e-5)
     assert abs(half[0] - base[0]) / base[0] < 0.02
     assert abs(more[0] - base[0]) / base[0] < 0.02 and abs(more[1] - base[1]) / base[1] < 0.02
