@@ -105,7 +105,12 @@ def test_slurm_profile_dry_run(tmp_path):
     run = snakemake(root, "-n", "--profile", "workflow/profiles/slurm")
     assert run.returncode == 0, run.stdout + run.stderr
     blocks = run.stdout.split("\nrule ")
+    profile = yaml.safe_load((root / "workflow/profiles/slurm/config.yaml").read_text())
     simulate = next(b for b in blocks if b.startswith("simulate_coupled:"))
-    assert "mem_mb=2500" in simulate and "runtime=15" in simulate and "cpus_per_task=1" in simulate
+    wanted = profile["set-resources"]["simulate_coupled"]
+    assert f"mem_mb={wanted['mem_mb']}," in simulate and f"runtime={wanted['runtime']}," in simulate
+    assert "cpus_per_task=1" in simulate
     plot = next(b for b in blocks if b.startswith("plot_fig03_wheelset_bending:"))
-    assert "mem_mb=1000" in plot and "runtime=10" in plot  # default resources
+    default = profile["default-resources"]
+    assert f"mem_mb={default['mem_mb']}," in plot and f"runtime={default['runtime']}," in plot
+    assert wanted != {k: default[k] for k in wanted}  # the rule's own resources are seen, not the defaults

@@ -20,18 +20,18 @@ set-threads:
   compute_track_modes: 1
   compute_track_receptance: 1
 set-resources:
-  simulate_coupled:          # 35-121 s wall, max_rss 378-1134 MB (1 s harmonic, 2 s white-noise runs)
-    runtime: 15
-    mem_mb: 2500
-  compute_wheelset_modes:    # 9.3 s, max_rss 316-394 MB
+  simulate_coupled:          # 9-75 s wall, max_rss 401-606 MB (0.5 s sweep, 1 s harmonic, 2 s white-noise runs)
+    runtime: 10
+    mem_mb: 1300
+  compute_wheelset_modes:    # 7.5-9.3 s, max_rss 266-394 MB
     runtime: 10
     mem_mb: 1000
-  compute_track_modes:       # 22 s, max_rss 236 MB
+  compute_track_modes:       # 22-26 s, max_rss 228-236 MB
     runtime: 10
     mem_mb: 1000
-  compute_track_receptance:  # 39-99 s, max_rss 141 MB
+  compute_track_receptance:  # 39-99 s, max_rss 141-237 MB
     runtime: 15
     mem_mb: 500
-  compute_contact_geometry:  # 3.9-4.3 s, max_rss 148 MB
+  compute_contact_geometry:  # 3.5-4.3 s, max_rss 146-148 MB
     runtime: 10
     mem_mb: 500
