@@ -19,6 +19,7 @@ include: "workflow/rules/contact.smk"
 include: "workflow/rules/track.smk"
 include: "workflow/rules/dynamics.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/archive.smk"
 
@@ -33,6 +34,7 @@ rule all:
                 "results/track/receptance.nc",
                 *expand("results/dynamics/{case}/{model}.nc", case=[*config["cases"], *sweep_cases()],
                         model=["rigid", "elastic"]),
+                *SENSITIVITY_OUTPUTS,
             ]
         ),
         "results/figures/fig03_wheelset_bending.png",
@@ -48,6 +50,7 @@ rule all:
         "results/figures/fig11_white_noise_spectra.png",
         "results/analysis/sweep.nc",
         "results/figures/fig13_resonance_sweep.png",
+        *(["results/analysis/wheelset_sensitivity.nc"] if SENSITIVITY_CASES else []),
         "results/report.md",
         "results/report.html",
     default_target: True

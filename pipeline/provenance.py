@@ -47,8 +47,11 @@ def file_hash(path):
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def add_provenance(ds, *, rule, title, config, references=(), inputs=()):
+def add_provenance(ds, *, rule, title, config, references=(), inputs=(), script=None):
     """Return ``ds`` with the global provenance attributes set.
+
+    ``script`` names the rule's script (``workflow/scripts/<script>.py``) where it differs from the
+    rule's name (several rules sharing one script); default ``rule``.
 
     ``inputs`` are files (parameter sets, profiles) whose SHA-256 is recorded as
     ``input_sha256`` so that a dataset can be matched to the exact files that made it.
@@ -61,15 +64,15 @@ def add_provenance(ds, *, rule, title, config, references=(), inputs=()):
         title=title,
         institution="wheelset-dynamics project",
         source=f"wheelset-dynamics Snakemake pipeline, rule {rule}, commit {commit}",
-        history=f"{now} rule {rule} (workflow/scripts/{rule}.py)",
+        history=f"{now} rule {rule} (workflow/scripts/{script or rule}.py)",
         references=", ".join(references),
         commit=commit,
         config_sha256=config_hash(config),
         creation_time=now,
     )
-    script = Path("workflow", "scripts", f"{rule}.py")
-    if script.is_file():
-        ds.attrs["library_sha256"] = library_sha256(script, root=Path.cwd())
+    path = Path("workflow", "scripts", f"{script or rule}.py")
+    if path.is_file():
+        ds.attrs["library_sha256"] = library_sha256(path, root=Path.cwd())
     if inputs:
         ds.attrs["input_sha256"] = "; ".join(f"{Path(p).name}:{file_hash(p)}" for p in inputs)
     return ds

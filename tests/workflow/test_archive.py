@@ -39,9 +39,20 @@ CASES = {
 }
 
 
+SENSITIVITY_CASES = ["harmonic_v400", "harmonic_v500"]
+
+
 def build(results, tree, root):
+    """The archive of the synthetic tree, with a wheelset sensitivity standing in the tree's own
+    wheelset modes and EW runs."""
     selection = build_archive.run_selection(CASES, CHANNEL)
-    build_archive.main(tree["paths"], tree["runs"], root, selection, CHANNEL, results / "logs" / "archive.log")
+    sensitivity = {
+        "wheelset_modes": tree["paths"]["wheelset_modes"],
+        "elastic": {case: tree["runs"][case]["elastic"] for case in SENSITIVITY_CASES},
+    }
+    build_archive.main(
+        tree["paths"], tree["runs"], root, selection, CHANNEL, results / "logs" / "archive.log", sensitivity=sensitivity
+    )
     return selection
 
 
@@ -86,6 +97,20 @@ def test_runs_open_with_plain_xarray_and_keep_the_selected_signals_exactly(archi
                     expected = full[name].sel(wheelset=[1], side=entry["sides"])
                     np.testing.assert_array_equal(small[name].values, expected.values)
                 np.testing.assert_array_equal(small["time"].values, full["time"].values)
+
+
+def test_sensitivity_keeps_its_modes_and_the_analysed_wheel_force(archive):
+    _, tree, root, _ = archive
+    copied = root / "fem" / "wheelset_sensitivity" / "wheelset_modes.nc"
+    assert copied.read_bytes() == tree["paths"]["wheelset_modes"].read_bytes()
+    for case in SENSITIVITY_CASES:
+        with (
+            xr.open_dataset(root / "dynamics" / "wheelset_sensitivity" / case / "elastic.nc") as small,
+            xr.open_dataset(tree["runs"][case]["elastic"]) as full,
+        ):
+            assert list(small.data_vars) == ["vertical_force"] and small.attrs["model"] == "elastic"
+            expected = full["vertical_force"].sel(wheelset=[CHANNEL["wheelset"]], side=[CHANNEL["side"]])
+            np.testing.assert_array_equal(small["vertical_force"].values, expected.values)
 
 
 def test_analysis_of_archived_runs_equals_the_full_analysis(archive, tmp_path):

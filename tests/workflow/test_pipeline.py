@@ -57,3 +57,24 @@ def test_non_finite_config_value_stops_the_dry_run_with_its_key_path(tmp_path):
         "expected finite numbers, got dynamics.output_step = nan, dynamics.track_length = inf"
         in run.stdout + run.stderr
     )
+
+
+def test_sensitivity_refuses_a_case_whose_rigid_run_depends_on_the_wheelset(tmp_path):
+    # resonance_v500's wavelength is v / f_bend of the study's FE wheelset: its RW run is not the
+    # sensitivity's, so the case is refused with the reason
+    override = tmp_path / "sensitivity.yaml"
+    override.write_text(
+        "sensitivity:\n  cases: [harmonic_v200, resonance_v500]\n"
+        "  reference_cases: [harmonic_v200]\n  resonance_cases: [resonance_v500]\n"
+    )
+    run = snakemake("-n", "--configfile", str(override))
+    assert run.returncode != 0
+    assert "config sensitivity.cases: case 'resonance_v500' must have a harmonic excitation with a wavelength" in (
+        run.stdout + run.stderr
+    )
+    override.write_text("sensitivity:\n  resonance_cases: [harmonic_v999]\n")
+    run = snakemake("-n", "--configfile", str(override))
+    assert run.returncode != 0
+    assert "config sensitivity.resonance_cases: case(s) ['harmonic_v999'] are not in sensitivity.cases" in (
+        run.stdout + run.stderr
+    )

@@ -164,11 +164,12 @@ def write_run(path, model, speed, signals, excitation, duration):
     return path
 
 
-def harmonic_signals(kmh, model, seed):
-    """RW: load + passing line + noise; EW adds the bending line and a field-side contact shift."""
+def harmonic_signals(kmh, model, seed, difference_amplitude=DIFF_AMPLITUDE):
+    """RW: load + passing line + noise; EW adds the bending line (amplitude ``difference_amplitude``
+    by speed) and a field-side contact shift."""
     v, rng = kmh / 3.6, np.random.default_rng(seed)
     elastic = model == "elastic"
-    a_d, r_c = DIFF_AMPLITUDE[kmh], CONTACT_RANGE[kmh]
+    a_d, r_c = difference_amplitude[kmh], CONTACT_RANGE[kmh]
     noise = {side: 10.0 * rng.standard_normal(10**5) for side in ("left", "right")}
 
     def vertical(t, side):
@@ -378,3 +379,74 @@ def test_report_case_not_analysed_is_named(tmp_path, report):
     results, tree, _, _ = report
     with pytest.raises(ValueError, match=r"config report.*harmonic_v999"):
         make_report(tmp_path, tree, resonance_cases=["harmonic_v999"])
+
+
+SENSITIVITY_DIFF = {200: 200.0, 300: 400.0, 400: 2400.0, 500: 900.0}  # N, DIFF of the second wheelset
+SENSITIVITY_BENDING = 90.0  # Hz
+
+
+def test_sensitivity_section_compares_the_two_wheelsets(tmp_path, report):
+    """The second wheelset's EW runs against the same RW runs: both DIFF amplitudes per case, and
+    each set's resonance-over-reference ratio with its own reference cases."""
+    results, tree, _, _ = report
+    modes = tmp_path / "fem" / "wheelset_sensitivity" / "wheelset_modes.nc"
+    modes.parent.mkdir(parents=True)
+    with xr.open_dataset(tree["paths"]["wheelset_modes"]) as ds:
+        ds.load().assign(frequency=("mode", [0.0, 80.0, SENSITIVITY_BENDING, SENSITIVITY_BENDING])).to_netcdf(modes)
+    runs = {
+        case: {
+            "rigid": tree["runs"][case]["rigid"],
+            "elastic": write_run(
+                tmp_path / "dynamics" / "wheelset_sensitivity" / case / "elastic.nc",
+                "elastic",
+                kmh / 3.6,
+                harmonic_signals(kmh, "elastic", seed, SENSITIVITY_DIFF),
+                "harmonic",
+                1.0,
+            ),
+        }
+        for seed, (case, kmh) in enumerate(HARMONIC.items())
+    }
+    inputs = {
+        "wheelset_modes": modes,
+        **{k: tree["paths"][k] for k in ("track_modes", "receptance")},
+        "track": PARAMETERS["track"],
+        "vehicle": PARAMETERS["vehicle"],
+    }
+    analysis = tmp_path / "wheelset_sensitivity.nc"
+    analyse_harmonic.main(runs, inputs, analysis, SETTINGS["harmonic"], tmp_path / "s.log")
+    sensitivity = {
+        "wheelset": "workflow/config/parameters/wheelset_crh3_tapered_assumed.yaml",
+        "cases": list(HARMONIC),
+        "reference_cases": ["harmonic_v200", "harmonic_v300"],
+        "resonance_cases": ["harmonic_v400"],
+    }
+    choice = {"reference_cases": REFERENCE, "resonance_cases": RESONANCE}
+    outputs = {"markdown": results / "sensitivity_report.md", "html": results / "sensitivity_report.html"}
+    build_report.main(
+        {
+            "harmonic": tree["analysis"] / "harmonic.nc",
+            "white_noise": tree["analysis"] / "white_noise.nc",
+            "wheelset_modes": tree["paths"]["wheelset_modes"],
+            "track_modes": tree["paths"]["track_modes"],
+            "sensitivity": analysis,
+        },
+        {c: tree["runs"][c] for c in HARMONIC},
+        {**choice, "wheelset": 1, "passing_periods": 6, "report": choice, "sensitivity": sensitivity},
+        {"analysis": SETTINGS},
+        tree["figures"],
+        {**PARAMETERS, "sensitivity_wheelset": REPOSITORY / sensitivity["wheelset"]},
+        outputs,
+        tmp_path / "report.log",
+    )
+    text = outputs["markdown"].read_text().split("## Sensitivity to the wheelset")[1].split("## Figures")[0]
+    assert f"(FE first bending {SENSITIVITY_BENDING:.1f} Hz)" in text
+    for case, kmh in HARMONIC.items():
+        cells = row(text, case)
+        # the bending line's amplitude, sampled at 4 kHz: crest error below 1 - cos(pi f dt) = 0.03 %
+        assert float(cells[3]) == pytest.approx(DIFF_AMPLITUDE[kmh], rel=2e-3)
+        assert float(cells[4]) == pytest.approx(SENSITIVITY_DIFF[kmh], rel=2e-3)
+    cells = row(text, f"{BENDING:.1f} Hz wheelset: DIFF amplitude, harmonic_v500")
+    assert float(cells[2].split()[0]) == pytest.approx(1800.0 / 300.0, rel=5e-3)
+    cells = row(text, f"{SENSITIVITY_BENDING:.1f} Hz wheelset: DIFF amplitude, harmonic_v400 over harmonic_v200")
+    assert float(cells[2].split()[0]) == pytest.approx(2400.0 / 300.0, rel=5e-3)

@@ -20,7 +20,7 @@ REPOSITORY = Path(__file__).resolve().parents[2]
 TARGETS = ("all", "results/report.md")
 DOCUMENTED_WHEELSET = "workflow/config/parameters/wheelset_crh3_assumed.yaml"
 """The documented 92.7 Hz wheelset set (no calibration rule upstream)."""
-COMPUTE = re.compile(r"^(compute_\w+|simulate_coupled)$")
+COMPUTE = re.compile(r"^(compute_\w+|simulate_\w+)$")
 
 
 def workflow_copy(destination):
@@ -146,9 +146,13 @@ def test_track_library_edit_reruns_the_simulations_not_the_fe_stage(touched, edi
     edited("dynamics/track/model.py")
     jobs = scheduled(snakemake(touched, "-n", "--quiet", "rules"))
     assert jobs.get("simulate_coupled") == runs
+    assert jobs.get("simulate_sensitivity") == len(config["sensitivity"]["cases"])  # the EW runs of the sensitivity
     assert jobs.get("compute_track_receptance") == 1  # the receptance is of the same track model
-    assert not {"compute_wheelset_modes", "compute_track_modes", "compute_contact_geometry"} & set(jobs), jobs
-    assert {"analyse_harmonic", "analyse_white_noise", "analyse_sweep", "build_report"} <= set(jobs)
+    fe = {"compute_wheelset_modes", "compute_sensitivity_wheelset_modes", "compute_track_modes"}
+    assert not {*fe, "compute_contact_geometry"} & set(jobs), jobs
+    assert {"analyse_harmonic", "analyse_white_noise", "analyse_sweep", "analyse_sensitivity", "build_report"} <= set(
+        jobs
+    )
 
 
 def test_wheelset_fe_edit_reruns_the_fe_rules_and_what_follows(touched, edited):
@@ -157,6 +161,7 @@ def test_wheelset_fe_edit_reruns_the_fe_rules_and_what_follows(touched, edited):
     # the calibration solves the FE model: the calibrated set, and so every rule reading it (the
     # track-with-bogie modes take the rolling-circle position from it, every run the set)
     assert jobs.get("calibrate_wheelset") == 1 and jobs.get("compute_wheelset_modes") == 1
+    assert jobs.get("compute_sensitivity_wheelset_modes") == 1 and jobs.get("simulate_sensitivity", 0) > 0
     assert {"plot_fig03_wheelset_bending", "analyse_harmonic", "build_report", "compute_track_modes"} <= set(jobs)
     assert jobs.get("simulate_coupled", 0) > 0
     assert not {"compute_contact_geometry", "compute_track_receptance"} & set(jobs), jobs

@@ -80,9 +80,9 @@ dynamics:
 # Simulation cases: speed in km/h (converted to m/s on reading), duration of the output in s,
 # excitation as for dynamics.excitation.excitation_from_config (SI units). wheelset_mass: fe
 # (default) takes the rigid-body wheelset mass and inertias from the FE dataset, vehicle those of
-# the vehicle set. The study's cases keep the vehicle set's (huo2019: 2200 kg), as the FE
-# wheelset has 1044 kg bare and 1659 kg with the assumed discs and axle boxes: the runs record
-# both values and their difference.
+# the vehicle set. The study's cases keep the vehicle set's (huo2019: 2200 kg), as the calibrated
+# FE wheelset has 1168 kg bare (1600-1730 kg with the assumed discs and axle boxes): the runs
+# record both values and their difference.
 cases:
   harmonic_v200:
     speed_kmh: 200.0
@@ -192,8 +192,19 @@ use_archive: false
 
 # Reproduction report results/report.md (+ .html): the study's statements against this pipeline.
 report:
-  # The study compares 500 km/h (its resonance) with 200-400 km/h. In this model the 1.18 m
-  # harmonic meets the bending frequency (92.7 Hz) near 394 km/h, so 400 km/h is resonant here:
-  # off-resonance references are 200 and 300 km/h.
-  reference_cases: [harmonic_v200, harmonic_v300]
-  resonance_cases: [harmonic_v400, harmonic_v500, resonance_v500]   # this model's resonance at 1.18 m, the study's, and v/lambda = f_bend at 500 km/h
+  # The study compares its resonance at 500 km/h with 200-400 km/h. With the calibrated 117 Hz
+  # wheelset the 1.18 m harmonic meets the bending frequency at 497 km/h, so the references are the
+  # study's: 200, 300 and 400 km/h (v / lambda = 47-94 Hz).
+  reference_cases: [harmonic_v200, harmonic_v300, harmonic_v400]
+  resonance_cases: [harmonic_v500, resonance_v500]   # the study's resonance at 1.18 m, and v / lambda = f_bend at 500 km/h
+
+# Sensitivity to the wheelset (report section "Sensitivity to the wheelset"): the harmonic cases
+# rerun with the elastic wheelset of the documented, uncalibrated set (first bending 92.7 Hz, the
+# 1.18 m harmonic meets it at 394 km/h), against the same RW runs: with wheelset_mass: vehicle and a
+# fixed wavelength the rigid run does not depend on the FE wheelset. Runs under
+# results/dynamics/wheelset_sensitivity/, modes in results/fem/wheelset_sensitivity/.
+sensitivity:
+  wheelset: workflow/config/parameters/wheelset_crh3_assumed.yaml
+  cases: [harmonic_v200, harmonic_v300, harmonic_v400, harmonic_v500]
+  reference_cases: [harmonic_v200, harmonic_v300]    # below this set's resonance
+  resonance_cases: [harmonic_v400]                   # v / lambda = 94.2 Hz, 1.6 % above 92.7 Hz

@@ -31,6 +31,8 @@ if not use_archive():
             rigid=expand("results/dynamics/{case}/rigid.nc", case=ARCHIVE_RUN_CASES),
             elastic=expand("results/dynamics/{case}/elastic.nc", case=ARCHIVE_RUN_CASES),
             parameter_sets=PIPELINE_PARAMETER_SETS,
+            sensitivity_modes=SENSITIVITY_OUTPUTS[:1],
+            sensitivity_elastic=SENSITIVITY_OUTPUTS[1:],
         output:
             manifest="results/archive/MANIFEST.sha256",
             library="results/archive/LIBRARY.sha256",
@@ -41,10 +43,12 @@ if not use_archive():
                 "results/archive/contact/geometry.nc",
                 *expand("results/archive/dynamics/{case}/{model}.nc", case=ARCHIVE_RUN_CASES, model=["rigid", "elastic"]),
                 *(path.replace("results/", "results/archive/", 1) for path in PIPELINE_PARAMETER_SETS),
+                *(path.replace("results/", "results/archive/", 1) for path in SENSITIVITY_OUTPUTS),
             ],
         params:
             library=library_source("build_archive.py"),
             run_cases=ARCHIVE_RUN_CASES,
+            sensitivity_cases=SENSITIVITY_CASES,
             cases=ARCHIVE_CASES,
             channel=config["analysis"]["channel"],
         log:

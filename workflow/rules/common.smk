@@ -74,6 +74,58 @@ def simulation_inputs(wildcards):
     return inputs
 
 
+def sensitivity_cases():
+    """Cases of config ``sensitivity``, each a harmonic case whose RW run does not depend on the FE
+    wheelset (a numeric wavelength and ``wheelset_mass: vehicle``), so that the other wheelset's EW
+    runs are compared with the study's RW runs; report cases checked to be among them. None
+    without a ``sensitivity`` block, or with use_archive when the archive holds no sensitivity
+    (an archive built before it; a warning says so)."""
+    if "sensitivity" not in config:
+        return []
+    if use_archive() and "results/archive/fem/wheelset_sensitivity/wheelset_modes.nc" not in archive_manifest():
+        from snakemake.logging import logger
+
+        logger.warning(
+            "use_archive=true: the archive holds no wheelset sensitivity (config sensitivity); the report "
+            "leaves its section out: rebuild the archive (rule build_archive) from a full run to include it"
+        )
+        return []
+    sensitivity = config["sensitivity"]
+    names = analysis_cases(sensitivity["cases"], "sensitivity.cases")
+    for name in names:
+        case = config["cases"][name]
+        excitation = case["excitation"]
+        if excitation["type"] != "harmonic" or not isinstance(excitation.get("wavelength"), (int, float)):
+            raise ValueError(
+                f"config sensitivity.cases: case '{name}' must have a harmonic excitation with a wavelength "
+                f"in m (got {excitation}); its RW run would otherwise depend on the wheelset set"
+            )
+        if case.get("wheelset_mass", "fe") != "vehicle":
+            raise ValueError(
+                f"config sensitivity.cases: case '{name}' must say 'wheelset_mass: vehicle' (its RW run "
+                "would otherwise take the rigid-body mass of the study's FE wheelset)"
+            )
+    for key in ("reference_cases", "resonance_cases"):
+        outside = [c for c in sensitivity[key] if c not in names]
+        if outside:
+            raise ValueError(f"config sensitivity.{key}: case(s) {outside} are not in sensitivity.cases {names}")
+    return names
+
+
+def sensitivity_simulation_inputs(wildcards):
+    """Inputs of an EW run of the sensitivity: those of the case, with the sensitivity's wheelset
+    set and its FE modes in place of the study's."""
+    if wildcards.case not in sensitivity_cases():
+        raise ValueError(
+            f"results/dynamics/wheelset_sensitivity/{wildcards.case}: not a case of config "
+            f"sensitivity.cases {sensitivity_cases()}"
+        )
+    inputs = simulation_inputs(wildcards)
+    inputs["wheelset"] = config["sensitivity"]["wheelset"]
+    inputs["wheelset_modes"] = "results/fem/wheelset_sensitivity/wheelset_modes.nc"
+    return inputs
+
+
 def analysis_cases(names, setting):
     """Case names from the analysis config, each checked against the simulation cases."""
     missing = [name for name in names if name not in config["cases"]]

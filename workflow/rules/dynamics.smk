@@ -7,6 +7,7 @@ rule simulate_coupled:
     output:
         "results/dynamics/{case}/{model}.nc",
     wildcard_constraints:
+        case="[^/]+",
         model="rigid|elastic",
     params:
         library=library_source("simulate_coupled.py"),

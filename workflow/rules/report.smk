@@ -22,6 +22,14 @@ rule build_report:
         vehicle=parameter_file("vehicle"),
         track=parameter_file("track"),
         contact=parameter_file("contact"),
+        **(
+            {
+                "sensitivity": "results/analysis/wheelset_sensitivity.nc",
+                "sensitivity_wheelset": config["sensitivity"]["wheelset"],
+            }
+            if SENSITIVITY_CASES
+            else {}
+        ),
     output:
         markdown="results/report.md",
         html="results/report.html",
@@ -30,6 +38,8 @@ rule build_report:
         cases=REPORT_CASES,
         settings={
             **config["report"],
+            "report": config["report"],
+            "sensitivity": config.get("sensitivity"),
             "wheelset": config["analysis"]["channel"]["wheelset"],
             "passing_periods": config["analysis"]["figures"]["passing_periods"],
         },

@@ -195,6 +195,15 @@ properties:
           amplitude: {type: number, exclusiveMinimum: 0}
       resonance_case: {type: string}
   use_archive: {enum: [true, false, "true", "false"]}   # --config use_archive=true passes a string
+  sensitivity:
+    type: object
+    required: [wheelset, cases, reference_cases, resonance_cases]
+    additionalProperties: false
+    properties:
+      wheelset: {type: string, pattern: "^workflow/config/parameters/.+\\.yaml$"}
+      cases: {type: array, items: {type: string}, minItems: 1, uniqueItems: true}
+      reference_cases: {type: array, items: {type: string}, minItems: 1}
+      resonance_cases: {type: array, items: {type: string}, minItems: 1}
   report:
     type: object
     required: [reference_cases, resonance_cases]

@@ -208,7 +208,7 @@ def analyse(runs, datasets, settings, sleeper_spacing, wheel_mass, log):
     return ds
 
 
-def main(runs, inputs, output, settings, log_path):
+def main(runs, inputs, output, settings, log_path, rule="analyse_harmonic"):
     """``runs``: ``{case: {"rigid": path, "elastic": path}}``; ``inputs``: wheelset_modes,
     track_modes, receptance (NetCDF) and track, vehicle (parameter files)."""
     logging.basicConfig(filename=log_path, level=logging.INFO, format="%(asctime)s %(message)s", force=True)
@@ -217,7 +217,8 @@ def main(runs, inputs, output, settings, log_path):
     ds = analyse(runs, datasets, dict(settings), sleeper_spacing, wheel_mass, log)
     ds = add_provenance(
         ds,
-        rule="analyse_harmonic",
+        rule=rule,
+        script="analyse_harmonic",
         title="Vertical wheel/rail force under the harmonic irregularity: RW, EW, DIFF and PSDs",
         config=dict(settings),
         references=("zhong2013", "welch1967", "harris1978", "thompson2009"),
@@ -236,4 +237,5 @@ if __name__ == "__main__":  # true when Snakemake runs the script; false on impo
             sm.output[0],
             sm.params.settings,
             sm.log[0],
+            rule=sm.rule,
         )

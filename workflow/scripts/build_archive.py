@@ -8,10 +8,13 @@ sleeper and ballast participations, which nothing downstream reads; each run
 ``dynamics/{case}/{model}.nc`` keeps, on the analysed wheelset, only the signals and wheels its
 consumers read (:func:`run_selection`; the sweep cases also the elastic runs' modal
 coordinates), on the whole time base (the spectra need the full output
-rate). ``MANIFEST.sha256`` lists every file in ``sha256sum`` format, relative to the archive
-folder (``cd results/archive && sha256sum -c MANIFEST.sha256``). ``LIBRARY.sha256`` lists, in the
-same format, the library-source hash (``library_sha256`` attribute) of each rule whose datasets
-were archived, read from those datasets: ``use_archive`` compares it with the current source.
+rate). The wheelset sensitivity (config ``sensitivity``) keeps its FE modes
+``fem/wheelset_sensitivity/wheelset_modes.nc`` as a byte copy and its EW runs
+``dynamics/wheelset_sensitivity/{case}/elastic.nc`` with the vertical force of the analysed wheel.
+``MANIFEST.sha256`` lists every file in ``sha256sum`` format, relative to the archive folder
+(``cd results/archive && sha256sum -c MANIFEST.sha256``). ``LIBRARY.sha256`` lists, in the same
+format, the library-source hash (``library_sha256`` attribute) of each rule whose datasets were
+archived, read from those datasets: ``use_archive`` compares it with the current source.
 """
 
 import datetime
@@ -35,6 +38,8 @@ COPIED = {
 }
 TRACK_MODES = "fem/track_modes.nc"
 RUN = "dynamics/{case}/{model}.nc"
+SENSITIVITY_MODES = "fem/wheelset_sensitivity/wheelset_modes.nc"
+SENSITIVITY_RUN = "dynamics/wheelset_sensitivity/{case}/elastic.nc"
 MANIFEST = "MANIFEST.sha256"
 LIBRARY = "LIBRARY.sha256"
 PRODUCING_RULE = {
@@ -44,7 +49,7 @@ PRODUCING_RULE = {
     "geometry": "compute_contact_geometry",
     "runs": "simulate_coupled",
 }
-"""The rule that wrote each archived kind of dataset."""
+"""The script that wrote each archived kind of dataset (the sensitivity's rules share these scripts)."""
 
 
 def run_selection(cases, channel):
@@ -190,11 +195,29 @@ def library_record(sources):
     return "\n".join(sorted(lines, key=lambda line: line[66:])) + "\n"
 
 
-def main(inputs, runs, root, selection, channel, log_path, parameter_sets=()):
+def archive_sensitivity(root, sensitivity, channel):
+    """Archive the sensitivity's FE modes (byte copy) and EW runs (vertical force of the analysed
+    wheel, whole time base); returns the written paths."""
+    target = root / SENSITIVITY_MODES
+    atomic_write(target, lambda tmp: shutil.copyfile(sensitivity["wheelset_modes"], tmp))
+    written = [target]
+    for case, source in sensitivity["elastic"].items():
+        with xr.open_dataset(source) as ds:
+            out = reduce_run(
+                ds.load(), source, variables=["vertical_force"], wheelset=channel["wheelset"], sides=[channel["side"]]
+            )
+        target = root / SENSITIVITY_RUN.format(case=case)
+        write_netcdf(out, target)
+        written.append(target)
+    return written
+
+
+def main(inputs, runs, root, selection, channel, log_path, parameter_sets=(), sensitivity=None):
     """Write the archive under ``root``.
 
     ``inputs``: paths of wheelset_modes, track_modes, receptance, geometry; ``runs``:
-    ``{case: {"rigid": path, "elastic": path}}``; ``selection`` from :func:`run_selection`.
+    ``{case: {"rigid": path, "elastic": path}}``; ``selection`` from :func:`run_selection`;
+    ``sensitivity``: ``{"wheelset_modes": path, "elastic": {case: path}}`` or None.
     """
     logging.basicConfig(filename=log_path, level=logging.INFO, format="%(asctime)s %(message)s", force=True)
     root = Path(root)
@@ -224,6 +247,10 @@ def main(inputs, runs, root, selection, channel, log_path, parameter_sets=()):
             written.append(target)
     sources = {PRODUCING_RULE[name]: [inputs[name]] for name in (*COPIED, "track_modes")}
     sources["simulate_coupled"] = [path for case in selection for path in runs[case].values()]
+    if sensitivity is not None:
+        written += archive_sensitivity(root, sensitivity, channel)
+        sources["compute_wheelset_modes"].append(sensitivity["wheelset_modes"])
+        sources["simulate_coupled"] += list(sensitivity["elastic"].values())
     write_text(root / LIBRARY, library_record(sources))
     written.append(root / LIBRARY)
     stale = [p for p in root.rglob("*.nc") if p not in set(written)]
@@ -247,4 +274,10 @@ if __name__ == "__main__":  # true when Snakemake runs the script; false on impo
             sm.params.channel,
             sm.log[0],
             parameter_sets=list(sm.input.parameter_sets),
+            sensitivity={
+                "wheelset_modes": sm.input.sensitivity_modes[0],
+                "elastic": dict(zip(sm.params.sensitivity_cases, sm.input.sensitivity_elastic)),
+            }
+            if sm.params.sensitivity_cases
+            else None,
         )

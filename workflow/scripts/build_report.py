@@ -121,6 +121,47 @@ def difference_rows(harmonic, reference_cases, resonance_cases, f_b):
     return rows
 
 
+def sensitivity_section(harmonic, sensitivity, f_b, settings, descriptions):
+    """Markdown lines of the wheelset sensitivity: DIFF amplitude per harmonic case with the
+    study's wheelset and with the sensitivity's (same RW runs), and the ratio rows of each set.
+
+    ``sensitivity`` is the sensitivity's harmonic analysis (rule analyse_sensitivity),
+    ``settings`` config ``sensitivity`` and ``report``, ``descriptions`` the two sets' descriptions.
+    """
+    cases = list(settings["sensitivity"]["cases"])
+    check_cases(sensitivity, cases, "sensitivity.cases")
+    f_s = float(sensitivity["bending_frequency"])
+    lines = [
+        "## Sensitivity to the wheelset",
+        "",
+        f"The harmonic cases with the EW runs of a second wheelset set, {descriptions['sensitivity']} "
+        f"(FE first bending {f_s:.1f} Hz), against the same RW runs as the rows above "
+        f"(wheelset set {descriptions['study']}, {f_b:.1f} Hz). DIFF = EW - RW, channel "
+        f"{sensitivity.attrs.get('channel', '')}.",
+        "",
+        f"| case | speed [km/h] | v/lambda [Hz] | DIFF amplitude, {f_b:.1f} Hz wheelset [N] | "
+        f"DIFF amplitude, {f_s:.1f} Hz wheelset [N] |",
+        "|---|---|---|---|---|",
+    ]
+    for case in cases:
+        c = sensitivity.sel(case=case)
+        study = f"{float(harmonic['difference_amplitude'].sel(case=case)):.0f}" if case in harmonic["case"] else "–"
+        lines.append(
+            f"| {case} | {speed_kmh(c):.0f} | {float(c['speed'] / c['excitation_wavelength']):.1f} | {study} | "
+            f"{float(c['difference_amplitude']):.0f} |"
+        )
+    sets = (
+        (harmonic, settings["report"], f_b),
+        (sensitivity, settings["sensitivity"], f_s),
+    )
+    rows = [
+        Row(f"{f:.1f} Hz wheelset: {r.statement}", r.study, r.pipeline, r.ratio, r.explanation)
+        for ds, choice, f in sets
+        for r in difference_rows(ds, choice["reference_cases"], choice["resonance_cases"], f)
+    ]
+    return [*lines, "", *statement_table(rows), ""]
+
+
 def peaks(table, label=None, prefix=None):
     """``[(frequency, value), ...]`` of the peaks of one table whose label matches."""
     found = []
@@ -428,6 +469,15 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
         *contact_rows(mean, spread, reference, resonance),
         *white_noise_rows(white_noise, f_b, track_modes),
     ]
+    sensitivity_lines = []
+    if "sensitivity" in inputs:
+        with xr.open_dataset(inputs["sensitivity"]) as ds:
+            sensitivity = ds.load()
+        descriptions = {
+            "study": f"`{parameters['wheelset']}`",
+            "sensitivity": wheelset_set_description(parameters["sensitivity_wheelset"]),
+        }
+        sensitivity_lines = sensitivity_section(harmonic, sensitivity, f_b, settings, descriptions)
     now = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
     source = "results/archive/ (use_archive)" if "results/archive/" in str(inputs["wheelset_modes"]) else "results/"
     lines = [
@@ -447,6 +497,7 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
         "",
         *statement_table(rows),
         "",
+        *sensitivity_lines,
         "## Figures",
         "",
         *figure_section(figures, report_dir),
@@ -495,12 +546,20 @@ if __name__ == "__main__":  # true when Snakemake runs the script; false on impo
     with rule_errors_logged(sm.log[0]):
         cases = list(sm.params.cases)
         main(
-            {k: sm.input[k] for k in ("harmonic", "white_noise", "wheelset_modes", "track_modes")},
+            {
+                k: sm.input[k]
+                for k in ("harmonic", "white_noise", "wheelset_modes", "track_modes", "sensitivity")
+                if k in sm.input.keys()
+            },
             {c: {"rigid": r, "elastic": e} for c, r, e in zip(cases, sm.input.rigid, sm.input.elastic)},
             sm.params.settings,
             sm.params.config,
             list(sm.input.figures),
-            {k: sm.input[k] for k in ("wheelset", "vehicle", "track", "contact")},
+            {
+                k: sm.input[k]
+                for k in ("wheelset", "vehicle", "track", "contact", "sensitivity_wheelset")
+                if k in sm.input.keys()
+            },
             {"markdown": sm.output.markdown, "html": sm.output.html},
             sm.log[0],
         )

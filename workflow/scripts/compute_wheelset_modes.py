@@ -11,7 +11,7 @@ from pipeline.provenance import add_provenance
 from pipeline.rule import rule_errors_logged
 
 
-def main(wheelset, output, settings, log_path):
+def main(wheelset, output, settings, log_path, rule="compute_wheelset_modes"):
     """Validate the wheelset parameter file, solve its modes and write ``output`` atomically."""
     logging.basicConfig(filename=log_path, level=logging.INFO, force=True)
     logging.getLogger("skfem").setLevel(logging.WARNING)
@@ -45,7 +45,8 @@ def main(wheelset, output, settings, log_path):
         ds = with_static_correction(ds, corrections)
     ds = add_provenance(
         ds,
-        rule="compute_wheelset_modes",
+        rule=rule,
+        script="compute_wheelset_modes",
         title="Free-free modes of the wheelset (axisymmetric solid finite element model)",
         config=settings,
         references=("zhong2013", "parameter_notes"),
@@ -57,4 +58,4 @@ def main(wheelset, output, settings, log_path):
 if __name__ == "__main__":  # true when Snakemake runs the script; false on import
     sm = snakemake  # noqa: F821
     with rule_errors_logged(sm.log[0]):
-        main(sm.input.wheelset, sm.output[0], dict(sm.params.settings), sm.log[0])
+        main(sm.input.wheelset, sm.output[0], dict(sm.params.settings), sm.log[0], rule=sm.rule)

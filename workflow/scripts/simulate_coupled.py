@@ -15,7 +15,7 @@ from pipeline.provenance import add_provenance
 from pipeline.rule import rule_errors_logged
 
 
-def main(inputs, output, case_name, case, settings, model, log_path, progress=False):
+def main(inputs, output, case_name, case, settings, model, log_path, progress=False, rule="simulate_coupled"):
     logging.basicConfig(filename=log_path, level=logging.INFO, force=True)
     log = logging.getLogger("simulate_coupled")
     # ParameterSets, not their values: a key missing from a file is named with the file
@@ -65,7 +65,8 @@ def main(inputs, output, case_name, case, settings, model, log_path, progress=Fa
     ds.attrs["wall_seconds_per_simulated_second"] = wall / simulated
     ds = add_provenance(
         ds,
-        rule="simulate_coupled",
+        rule=rule,
+        script="simulate_coupled",
         title=f"Coupled vehicle/track run: case {case_name}, {model} wheelsets",
         config={"case": case, "settings": settings, "model": model},
         references=("zhong2013", "zhai2009", "zhai2007", "zhai1996", "kalker1990", "shen1983"),
@@ -90,4 +91,5 @@ if __name__ == "__main__":
             sm.wildcards.model,
             sm.log[0],
             progress=True,
+            rule=sm.rule,
         )
