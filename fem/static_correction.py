@@ -33,7 +33,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fem.wheelset import _harmonic_rows, centreline_operators, free_free_static, harmonic_modes, wheelset_mesh
+from fem.wheelset import (
+    ModeShapes,
+    _harmonic_rows,
+    centreline_operators,
+    free_free_static,
+    harmonic_modes,
+    wheelset_mesh,
+)
 
 LOAD_POINTS = ("left_wheel", "right_wheel", "left_journal", "right_journal")
 DROP_TOLERANCE = 1e-8
@@ -41,26 +48,12 @@ PLANES = ("vertical", "lateral")
 
 
 @dataclass
-class StaticCorrectionModes:
-    """Static correction modes in the layout of :class:`fem.wheelset.WheelsetModes` (n = 1 only).
+class StaticCorrectionModes(ModeShapes):
+    """Static correction modes (:class:`fem.wheelset.ModeShapes`, n = 1 only).
 
     ``kept`` lists, per plane, the labels of the eigenmodes they correct.
     """
 
-    frequency: np.ndarray
-    label: list
-    harmonic: np.ndarray
-    plane: list
-    axle_position: np.ndarray
-    deflection: np.ndarray
-    slope: np.ndarray
-    axial: np.ndarray
-    twist: np.ndarray
-    point_y: np.ndarray
-    point_deflection: np.ndarray
-    point_slope: np.ndarray
-    point_axial: np.ndarray
-    point_twist: np.ndarray
     kept: dict
 
 
@@ -106,7 +99,7 @@ def correction_vectors(h, geometry, kept):
     U = []
     for f in F.T:
         relieved = f - M @ (R @ (R.T @ f))  # inertia relief: the rigid-body share balanced
-        u = free_free_static(h.basis, relieved, 1, geometry.E, geometry.nu, geometry.rho)
+        u = free_free_static(h.basis, relieved, 1, geometry.E, geometry.nu, geometry.rho, geometry=geometry)
         U.append(u - Phi @ (Phi.T @ (M @ u)))
     V = []
     for r in U:

@@ -755,8 +755,8 @@ RIGID_LABELS = {
 
 
 @dataclass
-class WheelsetModes:
-    """Free-free wheelset modes, lowest first, with their centreline shapes (module docstring).
+class ModeShapes:
+    """Modes with their centreline shapes, lowest first (module docstring).
 
     Shapes are per unit modal coordinate [m] of a mode with unit modal mass [kg]: deflection and
     axial displacement are dimensionless, slope and twist in rad m-1. ``deflection`` and ``slope``
@@ -777,6 +777,12 @@ class WheelsetModes:
     point_slope: np.ndarray
     point_axial: np.ndarray
     point_twist: np.ndarray
+
+
+@dataclass
+class WheelsetModes(ModeShapes):
+    """Free-free wheelset modes (:class:`ModeShapes`) with the mass properties of the assembled wheelset."""
+
     total_mass: float  # [kg], with the attachments
     wheel: dict  # mass [kg], centre_y [m], polar_inertia, diametral_inertia [kg m2]
     n_dof: int  # unknowns per harmonic
@@ -971,20 +977,24 @@ def ring_band_load(basis, *, r, y_lo, y_hi, force):
     return f
 
 
-def free_free_static(basis, load, harmonic, E, nu, rho):
+def free_free_static(basis, load, harmonic, E, nu, rho, *, geometry=None):
     """Static displacement of a free body of revolution under a self-equilibrated harmonic load.
 
     Solves ``K u = f`` with the rigid-body part removed by the constraints ``R.T M u = 0``
     (Lagrange multipliers), ``R`` the exact rigid fields of the harmonic (:func:`rigid_fields`),
     after the axis conditions (:func:`axis_constraints`). The constrained solution is the
     elastic-mode expansion ``u = sum_k phi_k (phi_k . f) / omega_k^2`` over *all* elastic modes,
-    so a truncated modal sum converges to it. ``rho`` [kg m-3] only weights the constraint.
+    so a truncated modal sum converges to it. ``rho`` [kg m-3] and, with a ``geometry`` that has
+    attachments, their mass (:func:`attachment_mass`, as in :func:`harmonic_modes`) only weight
+    the constraint.
 
     Raises ``ValueError`` if ``f`` is not balanced, i.e. if its resultant force or moment
     (``R.T f``) exceeds 1e-9 of the total applied load ``sum |f|`` [N].
     """
     K = asm(stiffness, basis, harmonic=harmonic, E=E, nu=nu).tocsc()
     M = asm(mass, basis, harmonic=harmonic, rho=rho).tocsc()
+    if geometry is not None and geometry.attachments:
+        M = (M + attachment_mass(basis, geometry, harmonic)).tocsc()
     T = axis_constraints(basis, harmonic)
     R = rigid_fields(basis, harmonic)
     f = np.asarray(load, dtype=float)
@@ -1075,7 +1085,7 @@ def static_bending(geometry, *, wheel_force, journal_force, refinement, n_axle_s
     g = geometry
     basis = Basis(wheelset_mesh(g, refinement), ElementVector(ElementQuad2(), 3))
     f = four_point_load(basis, g, wheel_force=wheel_force, journal_force=journal_force)
-    u = free_free_static(basis, f, 1, g.E, g.nu, g.rho)
+    u = free_free_static(basis, f, 1, g.E, g.nu, g.rho, geometry=g)
     y = np.linspace(-g.axle_half_length, g.axle_half_length, n_axle_samples)
     py = np.array([-1, 1, -1, 1]) * np.repeat([g.rolling_circle_y, g.journal_centre_y], 2)
     deflection, slope, _, _ = centreline_operators(basis, g, np.concatenate([y, py]))

@@ -199,12 +199,15 @@ def test_fe_static_solution_symmetric_and_converged(geometry, fe, wheel_load):
     np.testing.assert_allclose(fe_relative(coarse), rel, rtol=1e-2)
 
 
-def test_static_solution_is_the_complete_modal_sum(geometry, wheel_load):
-    # free_free_static = sum over all elastic modes of phi_k (phi_k . f) / omega_k^2; coarse mesh
-    h = harmonic_modes(wheelset_mesh(geometry, 0), 1, geometry.E, geometry.nu, geometry.rho, 8000.0)
-    f = four_point_load(h.basis, geometry, wheel_force=wheel_load, journal_force=wheel_load)
-    u = free_free_static(h.basis, f, 1, geometry.E, geometry.nu, geometry.rho)
-    g = geometry
+@pytest.mark.parametrize("attachments", [False, True], ids=["bare", "attached"])
+def test_static_solution_is_the_complete_modal_sum(geometry, wheel_load, attachments):
+    # free_free_static = sum over all elastic modes of phi_k (phi_k . f) / omega_k^2; coarse mesh.
+    # With brake discs and axle boxes the modes are M-orthogonal to the rigid fields in the mass
+    # with the attachments, and so must the static solution be
+    g = geometry_from_parameters(load_parameter_set(PARAMETERS / "wheelset_crh3_assumed.yaml"), attachments=attachments)
+    h = harmonic_modes(wheelset_mesh(g, 0), 1, g.E, g.nu, g.rho, 8000.0, geometry=g)
+    f = four_point_load(h.basis, g, wheel_force=wheel_load, journal_force=wheel_load)
+    u = free_free_static(h.basis, f, 1, g.E, g.nu, g.rho, geometry=g)
     D = centreline_operators(
         h.basis, g, np.array([0.0, g.rolling_circle_y, g.journal_centre_y, -g.rolling_circle_y, -g.journal_centre_y])
     )[0]
@@ -221,10 +224,15 @@ def test_static_solution_is_the_complete_modal_sum(geometry, wheel_load):
     errors = np.abs(errors)  # (cut-off, projection, quantity)
     # the sum converges to the static solution (measured 2e-5 at 8 kHz; 6 % and 21 % at 600 Hz)
     assert np.all(errors[-1, 0] < 1e-3)
+    # absolute centreline deflections too (the rigid-body part is the one the modes exclude):
+    # within 1e-3 of the largest
+    absolute = shapes @ consistent
+    np.testing.assert_allclose(absolute, D @ u, atol=1e-3 * np.abs(D @ u).max())
     assert np.all(np.diff(errors[:, 0], axis=0) < 0)
     # loading the centreline instead of the tread and journal surface (local web, rim and journal
-    # deformation) changes the converged sum by 0.2 %: bound 0.5 %
-    assert np.all(errors[-1, 1] < 5e-3)
+    # deformation) changes the converged sum by 0.2 % (bare; 0.7 % for journal - wheel with the
+    # axle boxes' mass at the journals): bound 0.5 % and 1 %
+    assert np.all(errors[-1, 1] < (1e-2 if attachments else 5e-3))
 
 
 @pytest.mark.parametrize(
