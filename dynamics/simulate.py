@@ -64,12 +64,32 @@ class BuiltCase:
     vehicle: Vehicle
     """The vehicle model."""
     model: str
-    """Wheelset model, ``"rigid"`` or ``"elastic"``."""
+    """Wheelset model, a key of :data:`WHEELSET_MODELS`."""
     omega_max: float
     """Highest angular frequency of the stability check of the time step [rad s-1]."""
     wheelset_mass_record: dict
     """Run attributes of the wheelset's rigid-body mass and inertias: their source (FE dataset or
     vehicle set), both values and the difference (:func:`wheelset_rigid_body`)."""
+    frozen: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0, dtype=int))
+    """DOFs held at their static values (the modal coordinates of a quasi-static model)."""
+    modal_frequency_factor: float = 1.0
+    """Factor on the elastic modes' natural frequencies (the stiff limit of the numerical floor)."""
+
+
+WHEELSET_MODELS = {
+    "rigid": {"elastic": False, "quasi_static": False, "stiff": False},
+    "elastic": {"elastic": True, "quasi_static": False, "stiff": False},
+    "elastic_qs": {"elastic": True, "quasi_static": True, "stiff": False},
+    "elastic_stiff": {"elastic": True, "quasi_static": False, "stiff": True},
+    "elastic_stiff_qs": {"elastic": True, "quasi_static": True, "stiff": True},
+}
+"""Wheelset models of a run. RW ``rigid``; EW ``elastic``; EW-qs ``elastic_qs``, the modal
+coordinates held at their static values (the static bending of the operating point, no bending
+dynamics); ``elastic_stiff`` and ``elastic_stiff_qs``, the same pair with the elastic modes'
+frequencies multiplied by ``dynamics.floor_frequency_factor``: their difference, where the bending
+dynamics vanish, is the numerical floor of DIFF_dyn = EW - EW-qs."""
+
+FLOOR_FREQUENCY_FACTOR = 100.0  # default of config dynamics.floor_frequency_factor [1]
 
 
 def _positive(case_name, key, value):
@@ -151,11 +171,12 @@ def wheelset_rigid_body(case_name, case, settings, vehicle_values, wheelset_mode
     return dataclasses.replace(vehicle_values, values={**vehicle_values.values, **fe}), record
 
 
-def elastic_wheelset(modes, labels, vehicle_values, damping_ratio, *, wheel_y, journal_y):
+def elastic_wheelset(modes, labels, vehicle_values, damping_ratio, *, wheel_y, journal_y, frequency_factor=1.0):
     """:class:`ElasticWheelset` from a wheelset modal dataset (``compute_wheelset_modes``).
 
     The modes named in ``labels`` must exist and be mass-normalised; the dataset's wheel and
     journal positions must match the vehicle's (``wheel_y``, ``journal_y`` [m]) within 5 mm.
+    ``frequency_factor`` multiplies the natural frequencies (stiff limit, :data:`WHEELSET_MODELS`).
     """
     source = modes.attrs.get("source", "wheelset modal dataset")
     available = [str(v) for v in modes["label"].values]
@@ -191,7 +212,7 @@ def elastic_wheelset(modes, labels, vehicle_values, damping_ratio, *, wheel_y, j
         p["wheelset_roll_inertia"],
         p["wheelset_spin_inertia"],
         p["wheelset_yaw_inertia"],
-        frequency=modes["frequency"].values[index],
+        frequency=frequency_factor * modes["frequency"].values[index],
         damping_ratio=damping_ratio,
         shapes=shapes,
         mode_names=list(labels),
@@ -269,9 +290,14 @@ def build(
     wheelset_modes=None,
     model="rigid",
 ):
-    """Coupled system, initial state and run parameters of one case, a :class:`BuiltCase`."""
-    if model not in ("rigid", "elastic"):
-        raise CaseError(f"case '{case_name}': model must be 'rigid' or 'elastic', got {model!r}")
+    """Coupled system, initial state and run parameters of one case, a :class:`BuiltCase`;
+    ``model`` one of :data:`WHEELSET_MODELS`."""
+    if model not in WHEELSET_MODELS:
+        raise CaseError(f"case '{case_name}': model must be one of {list(WHEELSET_MODELS)}, got {model!r}")
+    variant = WHEELSET_MODELS[model]
+    factor = float(settings.get("floor_frequency_factor", FLOOR_FREQUENCY_FACTOR)) if variant["stiff"] else 1.0
+    if not (np.isfinite(factor) and factor >= 1.0):
+        raise CaseError(f"dynamics.floor_frequency_factor = {factor!r}: expected a number >= 1")
     vehicle_values, mass_record = wheelset_rigid_body(case_name, case, settings, vehicle_values, wheelset_modes)
     speed = case_speed(case_name, case)
     duration = _positive(case_name, "duration", case.get("duration"))
@@ -280,9 +306,9 @@ def build(
     r0 = contact_values["nominal_rolling_radius"]
     b0 = wheelset_values["rolling_circle_y"]
 
-    if model == "elastic":
+    if variant["elastic"]:
         if wheelset_modes is None:
-            raise CaseError(f"case '{case_name}': the elastic model needs the wheelset modal dataset")
+            raise CaseError(f"case '{case_name}': the {model} model needs the wheelset modal dataset")
         labels = elastic_basis(case_name, case, settings, wheelset_modes)
         wheelsets = [
             elastic_wheelset(
@@ -292,6 +318,7 @@ def build(
                 wheelset_values["modal_damping_ratio"],
                 wheel_y=b0,
                 journal_y=vehicle_values["half_primary_spring_span"],
+                frequency_factor=factor,
             )
             for _ in range(N_WHEELSETS)
         ]
@@ -398,6 +425,8 @@ def build(
         model=model,
         omega_max=omega_max,
         wheelset_mass_record=mass_record,
+        frozen=np.flatnonzero(_modal_mask(vehicle)) if variant["quasi_static"] else np.zeros(0, dtype=int),
+        modal_frequency_factor=factor,
     )
 
 
@@ -415,8 +444,17 @@ def run(built, settings, *, progress=False):
             records.append(_record(system, t, u, v))
 
     names = system.vehicle.dof_names + [f"track.{i}" for i in range(system.track.n_dof)]
+    acceleration = system.acceleration
+    if built.frozen.size:  # quasi-static model: the held DOFs keep u0 (zero velocity, no acceleration)
+        frozen = built.frozen
+
+        def acceleration(t, u, v):
+            a = system.acceleration(t, u, v)
+            a[frozen] = 0.0
+            return a
+
     integrate(
-        system.acceleration,
+        acceleration,
         built.u0,
         built.v0,
         (0.0, n_total * dt),
@@ -518,7 +556,7 @@ def _dataset(built, records, output_step):
             q[:, cols],
             {"units": units_of[dof], "long_name": f"wheelset {dof} displacement (rigid-body DOF)"},
         )
-    if built.model == "elastic":
+    if WHEELSET_MODELS[built.model]["elastic"]:
         ws = veh.wheelsets[0]
         modes = list(ws.dof_names[5:])
         cols = [[veh.dof(f"wheelset_{i}.{m}") for m in modes] for i in range(1, N_WHEELSETS + 1)]
@@ -545,6 +583,8 @@ def _dataset(built, records, output_step):
     exc = built.excitation
     ds.attrs.update(
         model=built.model,
+        quasi_static=int(built.frozen.size > 0),
+        modal_frequency_factor=built.modal_frequency_factor,
         excitation=exc["type"],
         speed=built.speed,
         speed_units="m s-1",

@@ -127,3 +127,43 @@ def test_symmetric_vertical_excitation_bends_the_axle_vertically(values, modes):
     vertical = float(q.sel(elastic_mode="first_bending_vertical").std())
     lateral = float(q.sel(elastic_mode="first_bending_lateral").std())
     assert vertical > 0 and lateral < 0.02 * vertical
+
+
+@pytest.fixture(scope="module")
+def decomposition(values, modes):
+    """The runs of the DIFF decomposition at 300 km/h: RW, EW, EW-qs and the stiff pair."""
+    return {m: coupled(values, modes, m) for m in ("rigid", "elastic", "elastic_qs", "elastic_stiff", "elastic_stiff_qs")}
+
+
+def test_quasi_static_model_holds_the_static_bending(decomposition):
+    # EW-qs: the modal coordinates stay exactly at the static equilibrium of EW, which bends the
+    # axle under the wheel loads (vertical plane); the stiff pair bends 1 / factor^2 as much
+    q = {m: decomposition[m].modal_coordinate.sel(wheelset=1) for m in ("elastic_qs", "elastic_stiff_qs")}
+    assert float((q["elastic_qs"].max("time") - q["elastic_qs"].min("time")).max()) == 0.0
+    static = q["elastic_qs"].isel(time=0)
+    vertical = float(static.sel(elastic_mode="first_bending_vertical"))
+    assert abs(vertical) > 1e-3  # kg1/2 m; the lateral plane bends 3e-4 as much (static creep forces)
+    assert abs(float(static.sel(elastic_mode="first_bending_lateral"))) < 1e-3 * abs(vertical)
+    factor = CONFIG["dynamics"]["floor_frequency_factor"]
+    stiff = float(q["elastic_stiff_qs"].isel(time=0).sel(elastic_mode="first_bending_vertical"))
+    assert stiff == pytest.approx(vertical / factor**2, rel=1e-3)
+    assert decomposition["elastic_qs"].attrs["quasi_static"] == 1 and decomposition["elastic"].attrs["quasi_static"] == 0
+
+
+def test_numerical_floor_is_far_below_the_bending_dynamics(decomposition):
+    # DIFF_dyn = EW - EW-qs carries the bending dynamics (385 N at 300 km/h, measured); the same
+    # pair with 100x stiffer modes, where the dynamics vanish, leaves 0.03 N: bound 1e-3 of DIFF_dyn.
+    # DIFF_static = EW-qs - RW, the operating-point effect of the static bending, is the rest of
+    # EW - RW exactly.
+    F = {m: ds.vertical_force.sel(wheelset=1, side="left") for m, ds in decomposition.items()}
+
+    def amplitude(x):
+        return float((x.max() - x.min()) / 2)
+
+    dynamic = amplitude(F["elastic"] - F["elastic_qs"])
+    floor = amplitude(F["elastic_stiff"] - F["elastic_stiff_qs"])
+    assert dynamic > 100.0  # N
+    assert floor < 1e-3 * dynamic
+    total = F["elastic"] - F["rigid"]
+    parts = (F["elastic_qs"] - F["rigid"]) + (F["elastic"] - F["elastic_qs"])
+    np.testing.assert_allclose(parts, total, atol=1e-9 * float(F["rigid"].mean()))

@@ -67,6 +67,11 @@ dynamics:
   timoshenko_branches: lower  # keep the deflection branch of each vertical rail mode (the shear branch starts at 5.7 kHz)
   residual_compliance: true   # static compliance of the rail modes left out, in series with the Hertz contact
   elastic_modes: [first_bending_vertical, first_bending_lateral]
+  # factor on the elastic modes' frequencies of the floor pair (models elastic_stiff and
+  # elastic_stiff_qs, dynamics.simulate.WHEELSET_MODELS): the bending dynamics vanish, their
+  # difference is the numerical floor of DIFF_dyn = EW - EW-qs. 100: omega dt = 1.84 at 117 Hz and
+  # 25 us, inside the bound 2 of Zhai's method (spectral radius 0.89 at 2 % modal damping)
+  floor_frequency_factor: 100.0
   # largest relative difference between the vehicle set's wheelset_mass and the FE wheelset's
   # rigid_body_mass for a case that takes the mass from the FE dataset (its default); a case with
   # wheelset_mass: vehicle keeps the vehicle set's values and records both

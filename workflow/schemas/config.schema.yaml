@@ -79,6 +79,7 @@ properties:
     properties:
       time_step: {type: number, exclusiveMinimum: 0}
       lead_in: {type: number, exclusiveMinimum: 0}
+      floor_frequency_factor: {type: number, minimum: 1}
       output_step: {type: number, exclusiveMinimum: 0}
       end_margin: {type: number, exclusiveMinimum: 0}
       track_modes_per_bay: {type: integer, minimum: 1}
