@@ -35,6 +35,7 @@ rule all:
                 *expand("results/dynamics/{case}/{model}.nc", case=[*config["cases"], *sweep_cases()],
                         model=["rigid", "elastic"]),
                 *SENSITIVITY_OUTPUTS,
+                *DECOMPOSITION_RUNS,
             ]
         ),
         "results/figures/fig03_wheelset_bending.png",
@@ -43,6 +44,7 @@ rule all:
         "results/figures/track_receptance.png",
         "results/analysis/harmonic.nc",
         "results/analysis/white_noise.nc",
+        *(["results/analysis/decomposition.nc"] if DECOMPOSITION else []),
         "results/figures/fig07_vertical_force.png",
         "results/figures/fig08_force_psd.png",
         "results/figures/fig09_contact_position.png",

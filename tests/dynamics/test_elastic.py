@@ -8,7 +8,7 @@ import yaml
 
 from dynamics.contact.profiles import load_profile
 from dynamics.integrate import integrate
-from dynamics.simulate import CaseError, build, elastic_wheelset, run
+from dynamics.simulate import WHEELSET_MODELS, CaseError, build, elastic_wheelset, run
 from fem.dataset import wheelset_modes_dataset
 from fem.wheelset import geometry_from_parameters, wheelset_modes
 from parameters import load_parameter_set
@@ -132,7 +132,7 @@ def test_symmetric_vertical_excitation_bends_the_axle_vertically(values, modes):
 @pytest.fixture(scope="module")
 def decomposition(values, modes):
     """The runs of the DIFF decomposition at 300 km/h: RW, EW, EW-qs and the stiff pair."""
-    return {m: coupled(values, modes, m) for m in ("rigid", "elastic", "elastic_qs", "elastic_stiff", "elastic_stiff_qs")}
+    return {m: coupled(values, modes, m) for m in WHEELSET_MODELS}
 
 
 def test_quasi_static_model_holds_the_static_bending(decomposition):
@@ -147,7 +147,7 @@ def test_quasi_static_model_holds_the_static_bending(decomposition):
     factor = CONFIG["dynamics"]["floor_frequency_factor"]
     stiff = float(q["elastic_stiff_qs"].isel(time=0).sel(elastic_mode="first_bending_vertical"))
     assert stiff == pytest.approx(vertical / factor**2, rel=1e-3)
-    assert decomposition["elastic_qs"].attrs["quasi_static"] == 1 and decomposition["elastic"].attrs["quasi_static"] == 0
+    assert [decomposition[m].attrs["quasi_static"] for m in ("elastic_qs", "elastic")] == [1, 0]
 
 
 def test_numerical_floor_is_far_below_the_bending_dynamics(decomposition):

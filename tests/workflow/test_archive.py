@@ -224,7 +224,8 @@ def test_use_archive_schedules_no_fe_or_dynamics_job(archived_workflow):
     assert {"analyse_harmonic", "analyse_white_noise", "build_report", "plot_fig12_track_modes"} <= set(jobs)
     # without the switch the same targets need the FE and dynamics stages
     jobs = scheduled(snakemake(archived_workflow, "-n", "--quiet", "rules", targets=targets))
-    assert jobs.get("simulate_coupled") == 20 and "compute_track_modes" in jobs
+    # (RW and EW of the report's 10 cases, EW-qs and the stiff pair of the 5 decomposition cases)
+    assert jobs.get("simulate_coupled") == 20 + 15 and "compute_track_modes" in jobs
 
 
 def test_checksum_mismatch_names_the_file(archived_workflow, tmp_path):

@@ -138,8 +138,9 @@ def write_model_data(root):
     return paths
 
 
-def write_run(path, model, speed, signals, excitation, duration):
-    """A run in the format of simulate_coupled; ``signals``: name -> function of time (per side)."""
+def write_run(path, model, speed, signals, excitation, duration, **attrs):
+    """A run in the format of simulate_coupled; ``signals``: name -> function of time (per side);
+    ``attrs`` added to its attributes."""
     t = 0.2 + DT * np.arange(int(round(duration / DT)) + 1)
     variables = {}
     for name in ("normal_force", "vertical_force", "lateral_force", "wheel_contact_y", "creepage_lateral"):
@@ -159,6 +160,7 @@ def write_run(path, model, speed, signals, excitation, duration):
             "static_wheel_load": 6.0e4,
             "library_sha256": LIBRARY["simulate_coupled"],
             "excitation_wavelength": WAVELENGTH if excitation == "harmonic" else 0.0,
+            **attrs,
         },
     ).to_netcdf(path)
     return path

@@ -184,6 +184,10 @@ analysis:
     window: hann                         # amplitude spectrum of the whole record (0.5 Hz bins for 2 s)
     peaks: {prominence: 1.0, max_peaks: 12}                    # decades of the amplitude spectrum
     max_frequency: 500.0                 # Hz, the roughness band
+  # DIFF = EW - RW split into DIFF_static = EW-qs - RW (operating point) and DIFF_dyn = EW - EW-qs
+  # (bending dynamics), with the numerical floor of the stiff pair (dynamics.floor_frequency_factor)
+  decomposition:
+    cases: [harmonic_v200, harmonic_v300, harmonic_v400, harmonic_v500, resonance_v500]
   figures:
     harmonic_cases: [harmonic_v200, harmonic_v300, harmonic_v400, harmonic_v500]
     passing_periods: 6                   # time histories: the last 6 passing periods (6 wavelengths of track)

@@ -7,6 +7,22 @@
 HARMONIC_CASES = analysis_cases(config["analysis"]["harmonic"]["cases"], "analysis.harmonic.cases")
 WHITE_NOISE_CASES = analysis_cases(config["analysis"]["white_noise"]["cases"], "analysis.white_noise.cases")
 FIGURE_CASES = analysis_cases(config["analysis"]["figures"]["harmonic_cases"], "analysis.figures.harmonic_cases")
+DECOMPOSITION_CASES = analysis_cases(config["analysis"]["decomposition"]["cases"], "analysis.decomposition.cases")
+DECOMPOSITION_MODELS = ["rigid", "elastic", "elastic_qs", "elastic_stiff", "elastic_stiff_qs"]
+"""Runs of each decomposition case, in the order of analyse_decomposition.DECOMPOSITION_MODELS."""
+DECOMPOSITION_RUNS = [
+    f"results/dynamics/{case}/{model}.nc" for case in DECOMPOSITION_CASES for model in DECOMPOSITION_MODELS
+]
+DECOMPOSITION = archive_holds(DECOMPOSITION_RUNS)
+"""Whether the decomposition is analysed: always, but with use_archive from an archive without its
+runs (one built before it; a warning says so, and the report leaves its rows out)."""
+if not DECOMPOSITION:
+    from snakemake.logging import logger
+
+    logger.warning(
+        "use_archive=true: the archive holds no DIFF decomposition runs (analysis.decomposition); the report "
+        "leaves its rows out: rebuild the archive (rule build_archive) from a full run to include them"
+    )
 CREEPAGE_CASE = analysis_cases([config["analysis"]["figures"]["creepage_case"]], "analysis.figures.creepage_case")[0]
 
 MODEL_DATA = {
@@ -52,6 +68,24 @@ rule analyse_white_noise:
         "results/benchmarks/analyse_white_noise.tsv"
     script:
         "../scripts/analyse_white_noise.py"
+
+
+if DECOMPOSITION:
+
+    rule analyse_decomposition:
+        input:
+            runs=stage_input(DECOMPOSITION_RUNS),
+        output:
+            "results/analysis/decomposition.nc",
+        params:
+            library=library_source("analyse_decomposition.py"),
+            settings={**config["analysis"]["decomposition"], "channel": config["analysis"]["channel"]},
+        log:
+            "results/logs/analyse_decomposition.log",
+        benchmark:
+            "results/benchmarks/analyse_decomposition.tsv"
+        script:
+            "../scripts/analyse_decomposition.py"
 
 
 rule plot_fig07_vertical_force:

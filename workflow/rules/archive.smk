@@ -20,6 +20,12 @@ PIPELINE_PARAMETER_SETS = [path for path in config["parameters"].values() if pat
 if PIPELINE_PARAMETER_SETS:
     PIPELINE_PARAMETER_SETS.append("results/config/references.bib")
 
+ARCHIVE_DECOMPOSITION_MODELS = [m for m in DECOMPOSITION_MODELS if m not in ("rigid", "elastic")]
+ARCHIVE_DECOMPOSITION_RUNS = [
+    f"results/dynamics/{case}/{model}.nc" for case in DECOMPOSITION_CASES for model in ARCHIVE_DECOMPOSITION_MODELS
+]
+"""The decomposition's EW-qs and stiff-pair runs (its RW and EW runs are the harmonic cases')."""
+
 if not use_archive():
 
     rule build_archive:
@@ -33,6 +39,7 @@ if not use_archive():
             parameter_sets=PIPELINE_PARAMETER_SETS,
             sensitivity_modes=SENSITIVITY_OUTPUTS[:1],
             sensitivity_elastic=SENSITIVITY_OUTPUTS[1:],
+            decomposition=ARCHIVE_DECOMPOSITION_RUNS,
         output:
             manifest="results/archive/MANIFEST.sha256",
             library="results/archive/LIBRARY.sha256",
@@ -44,11 +51,14 @@ if not use_archive():
                 *expand("results/archive/dynamics/{case}/{model}.nc", case=ARCHIVE_RUN_CASES, model=["rigid", "elastic"]),
                 *(path.replace("results/", "results/archive/", 1) for path in PIPELINE_PARAMETER_SETS),
                 *(path.replace("results/", "results/archive/", 1) for path in SENSITIVITY_OUTPUTS),
+                *(path.replace("results/", "results/archive/", 1) for path in ARCHIVE_DECOMPOSITION_RUNS),
             ],
         params:
             library=library_source("build_archive.py"),
             run_cases=ARCHIVE_RUN_CASES,
             sensitivity_cases=SENSITIVITY_CASES,
+            decomposition_cases=DECOMPOSITION_CASES,
+            decomposition_models=ARCHIVE_DECOMPOSITION_MODELS,
             cases=ARCHIVE_CASES,
             channel=config["analysis"]["channel"],
         log:

@@ -52,7 +52,7 @@ def simulation_inputs(wildcards):
     """Parameter files and profiles of a run, plus the wheelset modes and the irregularity file
     (excitation type ``file``) where the run needs them.
 
-    The wheelset modes go to every elastic run, to a ``first_bending`` wavelength, and to every
+    The wheelset modes go to every elastic run (EW, EW-qs and the stiff pair), to a ``first_bending`` wavelength, and to every
     run, rigid ones too, whose case does not say ``wheelset_mass: vehicle``: such a run takes the
     wheelset's rigid-body mass and inertias from the FE dataset (dynamics.simulate.
     wheelset_rigid_body), so the rigid and the elastic run of a case use the same values."""
@@ -67,7 +67,7 @@ def simulation_inputs(wildcards):
     case = case_config(wildcards)
     excitation = case["excitation"]
     fe_mass = case.get("wheelset_mass", "fe") != "vehicle"
-    if wildcards.model == "elastic" or excitation.get("wavelength") == "first_bending" or fe_mass:
+    if wildcards.model != "rigid" or excitation.get("wavelength") == "first_bending" or fe_mass:
         inputs["wheelset_modes"] = "results/fem/wheelset_modes.nc"
     if excitation.get("type") == "file":
         inputs["irregularity"] = excitation["path"]
@@ -82,7 +82,7 @@ def sensitivity_cases():
     (an archive built before it; a warning says so)."""
     if "sensitivity" not in config:
         return []
-    if use_archive() and "results/archive/fem/wheelset_sensitivity/wheelset_modes.nc" not in archive_manifest():
+    if not archive_holds(["results/fem/wheelset_sensitivity/wheelset_modes.nc"]):
         from snakemake.logging import logger
 
         logger.warning(
@@ -210,6 +210,13 @@ def warn_if_archive_source_differs():
                 f"source ({digest[:12]}) than the current one ({current[:12]}); rebuild the archive from a "
                 "full run (rule build_archive) for results of this code"
             )
+
+
+def archive_holds(paths):
+    """True without use_archive, or when the archive has a copy of every one of ``paths``."""
+    if not use_archive():
+        return True
+    return all(f"{ARCHIVE}/{path.removeprefix('results/')}" in archive_manifest() for path in paths)
 
 
 def stage_input(paths):

@@ -8,7 +8,7 @@ rule simulate_coupled:
         "results/dynamics/{case}/{model}.nc",
     wildcard_constraints:
         case="[^/]+",
-        model="rigid|elastic",
+        model="rigid|elastic|elastic_qs|elastic_stiff|elastic_stiff_qs",  # dynamics.simulate.WHEELSET_MODELS
     params:
         library=library_source("simulate_coupled.py"),
         case=case_config,

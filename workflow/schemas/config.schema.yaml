@@ -120,7 +120,7 @@ properties:
             type: {enum: [harmonic, white_noise, spectrum, file]}
   analysis:
     type: object
-    required: [channel, receptance_position, harmonic, white_noise, figures]
+    required: [channel, receptance_position, harmonic, white_noise, decomposition, figures]
     additionalProperties: false
     properties:
       channel:
@@ -169,6 +169,12 @@ properties:
               prominence: {type: number, exclusiveMinimum: 0}
               max_peaks: {type: integer, minimum: 1}
           max_frequency: {type: number, exclusiveMinimum: 0}
+      decomposition:
+        type: object
+        required: [cases]
+        additionalProperties: false
+        properties:
+          cases: {type: array, items: {type: string}, minItems: 1, uniqueItems: true}
       figures:
         type: object
         required: [harmonic_cases, passing_periods, creepage_case, max_frequency]

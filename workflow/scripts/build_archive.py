@@ -10,7 +10,8 @@ consumers read (:func:`run_selection`; the sweep cases also the elastic runs' mo
 coordinates), on the whole time base (the spectra need the full output
 rate). The wheelset sensitivity (config ``sensitivity``) keeps its FE modes
 ``fem/wheelset_sensitivity/wheelset_modes.nc`` as a byte copy and its EW runs
-``dynamics/wheelset_sensitivity/{case}/elastic.nc`` with the vertical force of the analysed wheel.
+``dynamics/wheelset_sensitivity/{case}/elastic.nc`` with the vertical force of the analysed wheel;
+the DIFF decomposition's EW-qs and stiff-pair runs ``dynamics/{case}/{model}.nc`` the same force.
 ``MANIFEST.sha256`` lists every file in ``sha256sum`` format, relative to the archive folder
 (``cd results/archive && sha256sum -c MANIFEST.sha256``). ``LIBRARY.sha256`` lists, in the same
 format, the library-source hash (``library_sha256`` attribute) of each rule whose datasets were
@@ -202,22 +203,27 @@ def archive_sensitivity(root, sensitivity, channel):
     atomic_write(target, lambda tmp: shutil.copyfile(sensitivity["wheelset_modes"], tmp))
     written = [target]
     for case, source in sensitivity["elastic"].items():
-        with xr.open_dataset(source) as ds:
-            out = reduce_run(
-                ds.load(), source, variables=["vertical_force"], wheelset=channel["wheelset"], sides=[channel["side"]]
-            )
         target = root / SENSITIVITY_RUN.format(case=case)
-        write_netcdf(out, target)
+        write_netcdf(force_of_channel(source, channel), target)
         written.append(target)
     return written
 
 
-def main(inputs, runs, root, selection, channel, log_path, parameter_sets=(), sensitivity=None):
+def force_of_channel(source, channel):
+    """Archived copy of a run with the vertical force of the analysed wheel only."""
+    with xr.open_dataset(source) as ds:
+        return reduce_run(
+            ds.load(), source, variables=["vertical_force"], wheelset=channel["wheelset"], sides=[channel["side"]]
+        )
+
+
+def main(inputs, runs, root, selection, channel, log_path, parameter_sets=(), sensitivity=None, decomposition=None):
     """Write the archive under ``root``.
 
     ``inputs``: paths of wheelset_modes, track_modes, receptance, geometry; ``runs``:
     ``{case: {"rigid": path, "elastic": path}}``; ``selection`` from :func:`run_selection`;
-    ``sensitivity``: ``{"wheelset_modes": path, "elastic": {case: path}}`` or None.
+    ``sensitivity``: ``{"wheelset_modes": path, "elastic": {case: path}}`` or None;
+    ``decomposition``: ``{case: {model: path}}`` of the EW-qs and stiff-pair runs, or None.
     """
     logging.basicConfig(filename=log_path, level=logging.INFO, format="%(asctime)s %(message)s", force=True)
     root = Path(root)
@@ -251,6 +257,12 @@ def main(inputs, runs, root, selection, channel, log_path, parameter_sets=(), se
         written += archive_sensitivity(root, sensitivity, channel)
         sources["compute_wheelset_modes"].append(sensitivity["wheelset_modes"])
         sources["simulate_coupled"] += list(sensitivity["elastic"].values())
+    for case, models in (decomposition or {}).items():
+        for model, source in models.items():
+            target = root / RUN.format(case=case, model=model)
+            write_netcdf(force_of_channel(source, channel), target)
+            written.append(target)
+            sources["simulate_coupled"].append(source)
     write_text(root / LIBRARY, library_record(sources))
     written.append(root / LIBRARY)
     stale = [p for p in root.rglob("*.nc") if p not in set(written)]
@@ -280,4 +292,11 @@ if __name__ == "__main__":  # true when Snakemake runs the script; false on impo
             }
             if sm.params.sensitivity_cases
             else None,
+            decomposition={
+                case: dict(zip(sm.params.decomposition_models, paths))
+                for case, paths in zip(
+                    sm.params.decomposition_cases,
+                    np.reshape(list(sm.input.decomposition), (len(sm.params.decomposition_cases), -1)).tolist(),
+                )
+            },
         )

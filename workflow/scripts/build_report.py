@@ -121,6 +121,56 @@ def difference_rows(harmonic, reference_cases, resonance_cases, f_b):
     return rows
 
 
+def decomposition_rows(decomposition, reference_cases, resonance_cases):
+    """DIFF split per case (DIFF_static, DIFF_dyn, floor), DIFF_dyn at resonance over the
+    references, and the largest floor over the resonant DIFF_dyn (analyse_decomposition)."""
+    check_cases(decomposition, [*reference_cases, *resonance_cases], "report (analysis.decomposition.cases)")
+    A = decomposition["amplitude"]
+    rows = []
+    for case in decomposition["case"].values.tolist():
+        a = A.sel(case=case)
+        rows.append(
+            Row(
+                f"DIFF decomposition, {case} (amplitudes)",
+                "–",
+                f"static {float(a.sel(component='static')):.1f} N, dynamic {float(a.sel(component='dynamic')):.1f} N, "
+                f"floor {float(a.sel(component='floor')):.3g} N",
+                float("nan"),
+                f"{3.6 * float(decomposition['speed'].sel(case=case)):.0f} km/h; DIFF = EW - RW "
+                f"{float(a.sel(component='total')):.1f} N; static: EW-qs - RW (operating point of the static "
+                "bending), dynamic: EW - EW-qs (bending dynamics), floor: the same pair with the modal "
+                f"frequencies x {float(decomposition['floor_frequency_factor'].sel(case=case)):g}",
+            )
+        )
+    dynamic = A.sel(component="dynamic")
+    reference = float(dynamic.sel(case=list(reference_cases)).mean())
+    for case in resonance_cases:
+        ratio = float(dynamic.sel(case=case)) / reference
+        rows.append(
+            Row(
+                f"DIFF_dyn amplitude, {case} over {', '.join(reference_cases)}",
+                f"{STUDY['difference_ratio']:.0f}",
+                f"{ratio:.2f} ({float(dynamic.sel(case=case)):.0f} N / {reference:.0f} N)",
+                ratio / STUDY["difference_ratio"],
+                f"the bending dynamics alone; {comparison(ratio, STUDY['difference_ratio'])}",
+            )
+        )
+    floor = A.sel(component="floor")
+    worst = str(floor.idxmax("case").values)
+    resonant = float(dynamic.sel(case=list(resonance_cases)).max())
+    share = float(floor.max()) / resonant
+    rows.append(
+        Row(
+            "numerical floor of DIFF_dyn, largest case over the resonant DIFF_dyn",
+            "–",
+            f"{100 * share:.3g} % ({float(floor.max()):.3g} N, {worst}; {resonant:.0f} N)",
+            float("nan"),
+            f"required <= 1 %: {'met' if share <= 0.01 else 'NOT met'}",
+        )
+    )
+    return rows
+
+
 def sensitivity_section(harmonic, sensitivity, f_b, settings, descriptions):
     """Markdown lines of the wheelset sensitivity: DIFF amplitude per harmonic case with the
     study's wheelset and with the sensitivity's (same RW runs), and the ratio rows of each set.
@@ -450,6 +500,10 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
         f_b = bending_frequency(ds.load())
     with xr.open_dataset(inputs["track_modes"]) as ds:
         track_modes = ds.load()
+    decomposition = None
+    if "decomposition" in inputs:
+        with xr.open_dataset(inputs["decomposition"]) as ds:
+            decomposition = ds.load()
     status = {}
     for s in load_parameter_set(parameters["wheelset"]).status.values():
         status[s] = status.get(s, 0) + 1
@@ -467,6 +521,7 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
         system_frequency_row(harmonic),
         bending_peak_row(harmonic, f_b),
         *contact_rows(mean, spread, reference, resonance),
+        *(decomposition_rows(decomposition, reference, resonance) if decomposition is not None else []),
         *white_noise_rows(white_noise, f_b, track_modes),
     ]
     sensitivity_lines = []
@@ -548,7 +603,7 @@ if __name__ == "__main__":  # true when Snakemake runs the script; false on impo
         main(
             {
                 k: sm.input[k]
-                for k in ("harmonic", "white_noise", "wheelset_modes", "track_modes", "sensitivity")
+                for k in ("harmonic", "white_noise", "decomposition", "wheelset_modes", "track_modes", "sensitivity")
                 if k in sm.input.keys()
             },
             {c: {"rigid": r, "elastic": e} for c, r, e in zip(cases, sm.input.rigid, sm.input.elastic)},
