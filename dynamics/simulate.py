@@ -91,6 +91,11 @@ dynamics vanish, is the numerical floor of DIFF_dyn = EW - EW-qs."""
 
 FLOOR_FREQUENCY_FACTOR = 100.0  # default of config dynamics.floor_frequency_factor [1]
 
+WHEEL_KINEMATICS = ("fe_tread", "axle_slope")
+"""How an elastic wheelset moves its wheels (:mod:`dynamics.wheelset`): with the FE tread motion
+at the nominal contact point, or rigid and perpendicular to the axle (the study's assumption).
+A case's ``wheel_kinematics``, else ``dynamics.wheel_kinematics``, else ``axle_slope``."""
+
 
 def _positive(case_name, key, value):
     if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
@@ -171,13 +176,28 @@ def wheelset_rigid_body(case_name, case, settings, vehicle_values, wheelset_mode
     return dataclasses.replace(vehicle_values, values={**vehicle_values.values, **fe}), record
 
 
-def elastic_wheelset(modes, labels, vehicle_values, damping_ratio, *, wheel_y, journal_y, frequency_factor=1.0):
+def elastic_wheelset(
+    modes,
+    labels,
+    vehicle_values,
+    damping_ratio,
+    *,
+    wheel_y,
+    journal_y,
+    frequency_factor=1.0,
+    kinematics="axle_slope",
+    rolling_radius=None,
+):
     """:class:`ElasticWheelset` from a wheelset modal dataset (``compute_wheelset_modes``).
 
     The modes named in ``labels`` must exist and be mass-normalised; the dataset's wheel and
     journal positions must match the vehicle's (``wheel_y``, ``journal_y`` [m]) within 5 mm.
-    ``frequency_factor`` multiplies the natural frequencies (stiff limit, :data:`WHEELSET_MODELS`).
+    ``frequency_factor`` multiplies the natural frequencies (stiff limit, :data:`WHEELSET_MODELS`);
+    ``kinematics`` is one of :data:`WHEEL_KINEMATICS` (``fe_tread`` reads the dataset's
+    ``tread_displacement`` and ``tread_rotation``, with the nominal ``rolling_radius`` [m]).
     """
+    if kinematics not in WHEEL_KINEMATICS:
+        raise CaseError(f"wheel_kinematics: expected one of {WHEEL_KINEMATICS}, got {kinematics!r}")
     source = modes.attrs.get("source", "wheelset modal dataset")
     available = [str(v) for v in modes["label"].values]
     missing = [name for name in labels if name not in available]
@@ -206,6 +226,24 @@ def elastic_wheelset(modes, labels, vehicle_values, damping_ratio, *, wheel_y, j
     def shapes(yq):
         return tuple(s(yq) for s in splines)
 
+    tread = None
+    if kinematics == "fe_tread":
+        if "tread_displacement" not in modes.data_vars:
+            raise CaseError(
+                f"{source}: no tread_displacement / tread_rotation (a dataset written before the tread "
+                "kinematics were exported): rerun compute_wheelset_modes, or set wheel_kinematics: axle_slope"
+            )
+        wheel_side = np.sign(modes["wheel_y"].values)
+        displacement = modes["tread_displacement"].values[index]  # (mode, wheel, axis)
+        rotation = modes["tread_rotation"].values[index]
+        by_side = {
+            float(side): (displacement[:, w, :].T.copy(), rotation[:, w, :].T.copy())
+            for w, side in enumerate(wheel_side)
+        }
+
+        def tread(side):
+            return by_side[float(side)]
+
     p = vehicle_values
     return ElasticWheelset(
         p["wheelset_mass"],
@@ -216,6 +254,8 @@ def elastic_wheelset(modes, labels, vehicle_values, damping_ratio, *, wheel_y, j
         damping_ratio=damping_ratio,
         shapes=shapes,
         mode_names=list(labels),
+        tread=tread,
+        rolling_radius=rolling_radius,
     )
 
 
@@ -310,6 +350,12 @@ def build(
         if wheelset_modes is None:
             raise CaseError(f"case '{case_name}': the {model} model needs the wheelset modal dataset")
         labels = elastic_basis(case_name, case, settings, wheelset_modes)
+        kinematics = case.get("wheel_kinematics", settings.get("wheel_kinematics", "axle_slope"))
+        if kinematics not in WHEEL_KINEMATICS:
+            raise CaseError(
+                f"case '{case_name}': wheel_kinematics (case or dynamics setting) must be one of "
+                f"{WHEEL_KINEMATICS}, got {kinematics!r}"
+            )
         wheelsets = [
             elastic_wheelset(
                 wheelset_modes,
@@ -319,6 +365,8 @@ def build(
                 wheel_y=b0,
                 journal_y=vehicle_values["half_primary_spring_span"],
                 frequency_factor=factor,
+                kinematics=kinematics,
+                rolling_radius=r0,
             )
             for _ in range(N_WHEELSETS)
         ]
@@ -584,6 +632,7 @@ def _dataset(built, records, output_step):
     ds.attrs.update(
         model=built.model,
         quasi_static=int(built.frozen.size > 0),
+        wheel_kinematics=getattr(veh.wheelsets[0], "wheel_kinematics", "rigid"),
         modal_frequency_factor=built.modal_frequency_factor,
         excitation=exc["type"],
         speed=built.speed,

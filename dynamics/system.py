@@ -254,7 +254,7 @@ class CoupledSystem:
             Tk = np.zeros((3, self.n_vehicle))
             Rk = np.zeros((3, self.n_vehicle))
             Tk[:, vehicle.slices[name]] = ws.point_transform((0.0, y_wheel, 0.0), spinning=True, wheel_y=y_wheel)
-            Rk[:, vehicle.slices[name]] = ws.rotation_transform(y_wheel)
+            Rk[:, vehicle.slices[name]] = ws.rotation_transform(y_wheel, wheel=True)
             T.append(Tk)
             R.append(Rk)
         self.T = np.array(T)

@@ -17,9 +17,16 @@ The elastic wheelset adds the axle deflection ``w(y, t) = sum_k phi_k(y) q_k(t)`
 bending modes (mass-normalised, so each modal equation reads
 ``q_k'' + 2 zeta_k omega_k q_k' + omega_k^2 q_k = T_k . F``). Vertical-plane modes deflect the
 axle in z and roll each cross-section by ``dw_z/dy``; horizontal-plane modes deflect it in x and
-yaw each section by ``-dw_x/dy``. A wheel is rigid and perpendicular to the deformed axle at its
-centre (Zhong et al. 2014): every point of a wheel moves with the deflection and rotation of the
-axle section at the wheel centre ``wheel_y``.
+yaw each section by ``-dw_x/dy``. Two wheel kinematics:
+
+- ``axle_slope`` (the study's assumption, Zhong et al. 2014): a wheel is rigid and perpendicular
+  to the deformed axle at its centre: every point of a wheel moves with the deflection and
+  rotation of the axle section at the wheel centre ``wheel_y``;
+- ``fe_tread``: a wheel point moves rigidly with the tread at the nominal contact point (the
+  lowest point of the rolling circle, radius ``R0``), whose displacement ``u_t`` and roll and yaw
+  ``theta_t`` per mode come from the FE mode shapes (``fem.wheelset.tread_motion``): a point at
+  ``p`` moves by ``u_t + theta_t x (p - c)``, ``c = (0, wheel_y, -R0)``. The web's flexibility
+  then tilts the tread more than the axle slope does.
 """
 
 import numpy as np
@@ -58,8 +65,9 @@ class RigidWheelset:
         T[2, :5] = [0.0, 1.0, ry, 0.0, -rx if spinning else 0.0]
         return T
 
-    def rotation_transform(self, y=0.0):
-        """``R`` (3 x n_dof): rotation (roll, pitch, yaw) [rad] of the section at ``y`` [m]."""
+    def rotation_transform(self, y=0.0, wheel=False):
+        """``R`` (3 x n_dof): rotation (roll, pitch, yaw) [rad] of the section at ``y`` [m] (the
+        same for a wheel there, ``wheel=True``)."""
         R = np.zeros((3, self.n_dof))
         R[0, 2] = 1.0  # roll
         R[1, 4] = 1.0  # spin perturbation
@@ -79,10 +87,34 @@ class ElasticWheelset(RigidWheelset):
         Mass-normalised axle-centreline deflection [m kg^-1/2] in z and x and their slopes
         [kg^-1/2] at the lateral position ``y`` [m].
     mode_names : sequence of str, names of the modal coordinates
+    tread : callable ``side -> (displacement (3, n_modes), rotation (2, n_modes))``, optional
+        ``fe_tread`` kinematics: the motion of the nominal contact point [m kg^-1/2] (x, y, z)
+        and the tread's roll and yaw [kg^-1/2] of the wheel on ``side`` (+1 at y > 0, -1);
+        without it, ``axle_slope``.
+    rolling_radius : float [m], the nominal rolling radius ``R0`` (with ``tread``)
     """
 
-    def __init__(self, mass, roll_inertia, spin_inertia, yaw_inertia, *, frequency, damping_ratio, shapes, mode_names):
+    def __init__(
+        self,
+        mass,
+        roll_inertia,
+        spin_inertia,
+        yaw_inertia,
+        *,
+        frequency,
+        damping_ratio,
+        shapes,
+        mode_names,
+        tread=None,
+        rolling_radius=None,
+    ):
         super().__init__(mass, roll_inertia, spin_inertia, yaw_inertia)
+        if tread is not None and not (rolling_radius is not None and rolling_radius > 0):
+            raise ValueError(
+                f"ElasticWheelset: fe_tread kinematics need a positive rolling_radius, got {rolling_radius!r}"
+            )
+        self.tread, self.rolling_radius = tread, rolling_radius
+        self.wheel_kinematics = "axle_slope" if tread is None else "fe_tread"
         omega = 2 * np.pi * np.asarray(frequency, dtype=float)
         zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), omega.shape)
         n_modes = omega.size
@@ -99,6 +131,13 @@ class ElasticWheelset(RigidWheelset):
     def point_transform(self, offset, spinning=False, wheel_y=None):
         T = super().point_transform(offset, spinning)
         rx, ry, rz = offset
+        if wheel_y is not None and self.tread is not None:
+            (u_x, u_y, u_z), (roll, yaw) = self.tread(np.sign(wheel_y))
+            dy, dz = ry - wheel_y, rz + self.rolling_radius  # from the nominal contact point
+            T[0, 5:] = u_x - yaw * dy
+            T[1, 5:] = u_y + yaw * rx - roll * dz
+            T[2, 5:] = u_z + roll * dy
+            return T
         anchor = ry if wheel_y is None else wheel_y
         w_z, w_x, slope_z, slope_x = self.shapes(anchor)
         # section at the anchor: translation (w_x, 0, w_z), rotation (slope_z, 0, -slope_x);
@@ -109,8 +148,15 @@ class ElasticWheelset(RigidWheelset):
         T[2, 5:] = w_z + slope_z * dy  # dz = roll * dy
         return T
 
-    def rotation_transform(self, y=0.0):
+    def rotation_transform(self, y=0.0, wheel=False):
+        """As :meth:`RigidWheelset.rotation_transform`; ``wheel=True``: of the wheel at ``y`` (the
+        tread's rotation with ``fe_tread`` kinematics, else the axle section's)."""
         R = super().rotation_transform(y)
+        if wheel and self.tread is not None:
+            _, (roll, yaw) = self.tread(np.sign(y))
+            R[0, 5:] = roll
+            R[2, 5:] = yaw
+            return R
         _, _, slope_z, slope_x = self.shapes(y)
         R[0, 5:] = slope_z
         R[2, 5:] = -slope_x

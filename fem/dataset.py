@@ -9,6 +9,12 @@ import xarray as xr
 
 from fem.wheelset import POINTS
 
+TREAD_COORDS = {
+    "wheel": ("wheel", np.array(POINTS[:2]), {"units": "1", "long_name": "wheel"}),
+    "axis": ("axis", np.array(["x", "y", "z"]), {"units": "1", "long_name": "x longitudinal, y lateral, z vertical"}),
+    "rotation": ("rotation", np.array(["roll", "yaw"]), {"units": "1", "long_name": "roll about x, yaw about z"}),
+}
+
 
 def wheelset_modes_dataset(modes, geometry, *, refinement):
     """``xr.Dataset`` of a :class:`fem.wheelset.WheelsetModes` result.
@@ -67,6 +73,16 @@ def wheelset_modes_dataset(modes, geometry, *, refinement):
                 modes.point_twist,
                 {"units": "rad m-1", "long_name": f"section rotation about y at the point, {shape}"},
             ),
+            "tread_displacement": (
+                ("mode", "wheel", "axis"),
+                modes.tread_displacement,
+                {"units": "1", "long_name": f"displacement of the nominal contact point (lowest tread point), {shape}"},
+            ),
+            "tread_rotation": (
+                ("mode", "wheel", "rotation"),
+                modes.tread_rotation,
+                {"units": "rad m-1", "long_name": f"roll and yaw of the tread at the nominal contact point, {shape}"},
+            ),
         },
         coords={
             "mode": ("mode", np.arange(n_modes), {"units": "1", "long_name": "mode index, lowest frequency first"}),
@@ -92,6 +108,8 @@ def wheelset_modes_dataset(modes, geometry, *, refinement):
             ),
             "y": ("point", modes.point_y, {"units": "m", "long_name": "lateral position y of the point"}),
             "direction": ("direction", np.array(["x", "z"]), {"units": "1", "long_name": "x longitudinal, z vertical"}),
+            **TREAD_COORDS,
+            "wheel_y": ("wheel", modes.point_y[:2], {"units": "m", "long_name": "y of the rolling circle"}),
         },
         attrs={
             "total_mass": modes.total_mass,
@@ -203,6 +221,8 @@ def with_static_correction(ds, corrections):
             "point_slope": (("mode", "point", "direction"), c.point_slope, ds["point_slope"].attrs),
             "point_axial_displacement": (("mode", "point"), c.point_axial, ds["point_axial_displacement"].attrs),
             "point_twist": (("mode", "point"), c.point_twist, ds["point_twist"].attrs),
+            "tread_displacement": (("mode", "wheel", "axis"), c.tread_displacement, ds["tread_displacement"].attrs),
+            "tread_rotation": (("mode", "wheel", "rotation"), c.tread_rotation, ds["tread_rotation"].attrs),
         },
         coords={
             "mode": ("mode", ds.sizes["mode"] + np.arange(n), ds["mode"].attrs),
@@ -212,6 +232,7 @@ def with_static_correction(ds, corrections):
             "point": ds["point"],
             "y": ds["y"],
             "direction": ds["direction"],
+            **{name: ds[name] for name in (*TREAD_COORDS, "wheel_y")},
         },
     )
     kind_attrs = {

@@ -39,6 +39,8 @@ from fem.wheelset import (
     centreline_operators,
     free_free_static,
     harmonic_modes,
+    tread_motion,
+    tread_operators,
     wheelset_mesh,
 )
 
@@ -140,11 +142,12 @@ def static_correction_modes(geometry, kept_labels, *, refinement, n_axle_samples
         A kept label that is not a bending mode below ``max_frequency``, naming the available ones.
     """
     mesh = wheelset_mesh(geometry, refinement)
-    h = harmonic_modes(mesh, 1, geometry.E, geometry.nu, geometry.rho, max_frequency)
+    h = harmonic_modes(mesh, 1, geometry.E, geometry.nu, geometry.rho, max_frequency, geometry=geometry)
     y = np.linspace(-geometry.axle_half_length, geometry.axle_half_length, n_axle_samples)
     py = np.array([-1, 1, -1, 1]) * np.repeat([geometry.rolling_circle_y, geometry.journal_centre_y], 2)
     operators = centreline_operators(h.basis, geometry, np.concatenate([y, py]))
     deflection_op, slope_op = operators[:2]
+    tread_ops = tread_operators(h.basis, geometry, py[:2])
     # the labels of the harmonic's elastic columns, as wheelset_modes gives them
     rows = _harmonic_rows(h, [op @ h.phi for op in operators], y, geometry)
     column = {row["label"]: row["rigid_index"] for row in rows}
@@ -155,7 +158,8 @@ def static_correction_modes(geometry, kept_labels, *, refinement, n_axle_samples
             f"static correction: kept mode(s) {unknown} are not bending modes below "
             f"{max_frequency:g} Hz; available: {bending}"
         )
-    out = {key: [] for key in ("frequency", "label", "plane", "deflection", "slope")}
+    keys = ("frequency", "label", "plane", "deflection", "slope", "tread_displacement", "tread_rotation")
+    out = {key: [] for key in keys}
     kept = {}
     for plane in PLANES:
         labels = [label for label in kept_labels if label.endswith(f"_{plane}")]
@@ -164,6 +168,7 @@ def static_correction_modes(geometry, kept_labels, *, refinement, n_axle_samples
         kept[plane] = labels
         frequency, V = correction_vectors(h, geometry, [column[label] for label in labels])
         d, s = deflection_op @ V, slope_op @ V  # (samples + points, n)
+        tread_displacement, tread_rotation = tread_motion([op @ V for op in tread_ops], plane)
         for i in range(V.shape[1]):
             sign = 1.0 if d[: len(y)][np.argmax(np.abs(d[: len(y), i])), i] >= 0 else -1.0
             zero = np.zeros(d.shape[0])
@@ -174,6 +179,8 @@ def static_correction_modes(geometry, kept_labels, *, refinement, n_axle_samples
             out["plane"].append(plane)
             out["deflection"].append(np.stack(pair, axis=-1))
             out["slope"].append(np.stack(spair, axis=-1))
+            out["tread_displacement"].append(sign * tread_displacement[i])
+            out["tread_rotation"].append(sign * tread_rotation[i])
     n, n_y = len(out["label"]), len(y)
     deflection, slope = np.array(out["deflection"]), np.array(out["slope"])
     zeros = np.zeros((n, n_y + len(py)))
@@ -192,5 +199,7 @@ def static_correction_modes(geometry, kept_labels, *, refinement, n_axle_samples
         point_slope=slope[:, n_y:],
         point_axial=zeros[:, n_y:],
         point_twist=zeros[:, n_y:],
+        tread_displacement=np.array(out["tread_displacement"]).reshape(n, 2, 3),
+        tread_rotation=np.array(out["tread_rotation"]).reshape(n, 2, 2),
         kept=kept,
     )

@@ -90,6 +90,7 @@ MATERIAL_KEYS = ("youngs_modulus", "poisson_ratio", "density")
 PARAMETER_KEYS = MATERIAL_KEYS + ("bore_diameter",) + LENGTH_KEYS + WEB_OFFSET_KEYS
 RIGID_MODE_FREQUENCY = 1.0  # [Hz] eigenvalues below this are the rigid-body modes of the harmonic
 POINTS = ("left_wheel", "right_wheel", "left_journal", "right_journal")
+TREAD_STEP = 0.005  # [m] half-width of the central difference of the tread rotations along y
 
 
 @dataclass(frozen=True)
@@ -705,6 +706,51 @@ def _m_orthonormalise(V, M):
     return V
 
 
+def tread_operators(basis, geometry, y, step=TREAD_STEP):
+    """Sparse maps from the dofs of ``basis`` to the tread field at ``r = rolling_radius``, axial
+    positions ``y``: ``(U_r, U_t, U_y, dU_r/dy, dU_t/dy)``, each ``len(y) x basis.N``; the
+    derivatives by central differences over ``+-step`` [m] (inside the rim, checked).
+    """
+    y = np.asarray(y, dtype=float)
+    lo, hi = geometry.rim_y
+    if not np.all((np.abs(y) - step > lo) & (np.abs(y) + step < hi)):
+        raise ValueError(f"tread_operators: y = {y.tolist()} m +- {step:g} m leaves the rim [{lo:g}, {hi:g}] m")
+    r = np.full(3 * y.size, geometry.rolling_radius)
+    yq = np.concatenate([y, y - step, y + step])
+    P = Basis(basis.mesh, ElementQuad2()).probes(np.vstack([r, yq])).tocsr()
+    n = y.size
+    at, below, above = P[:n], P[n : 2 * n], P[2 * n :]
+    Ur, Ut, Uy = basis.split_indices()
+
+    def field(rows, idx):
+        out = sp.lil_matrix((n, basis.N))
+        out[:, idx] = rows
+        return out.tocsr()
+
+    difference = (above - below) / (2 * step)
+    return field(at, Ur), field(at, Ut), field(at, Uy), field(difference, Ur), field(difference, Ut)
+
+
+def tread_motion(values, plane):
+    """Motion of the nominal contact point (the lowest point of the rolling circle) of an n = 1
+    field in ``plane``, from the tread values ``(U_r, U_t, U_y, dU_r/dy, dU_t/dy)`` at the wheels
+    (:func:`tread_operators`, each ``(n_wheels, n)``).
+
+    With ``u_r = U_r cos(theta)``, ``u_theta = U_t sin(theta)``, ``u_y = U_y cos(theta)``, theta
+    from the mode's plane direction: a vertical-plane field moves the lowest point by ``(0, -U_y,
+    U_r)`` and rolls the tread line by ``dU_r/dy``; a lateral-plane field (the same field turned
+    90 degrees about y) moves it by ``(-U_t, 0, 0)`` and yaws it by ``dU_t/dy``. Returns
+    ``(displacement (n, n_wheels, 3) [x, y, z], rotation (n, n_wheels, 2) [roll, yaw])``.
+    """
+    Ur, Ut, Uy, dUr, dUt = (np.asarray(v, dtype=float).T for v in values)  # (n, n_wheels)
+    zero = np.zeros_like(Ur)
+    if plane == "vertical":
+        return np.stack([zero, -Uy, Ur], axis=-1), np.stack([dUr, zero], axis=-1)
+    if plane == "lateral":
+        return np.stack([-Ut, zero, zero], axis=-1), np.stack([zero, dUt], axis=-1)
+    raise ValueError(f"tread_motion: plane must be 'vertical' or 'lateral', got {plane!r}")
+
+
 def centreline_operators(basis, geometry, y):
     """Sparse maps from the dofs of ``basis`` to the centreline quantities at axial positions ``y``.
 
@@ -777,6 +823,8 @@ class ModeShapes:
     point_slope: np.ndarray
     point_axial: np.ndarray
     point_twist: np.ndarray
+    tread_displacement: np.ndarray  # (mode, wheel, [x, y, z]) of the nominal contact point, dimensionless
+    tread_rotation: np.ndarray  # (mode, wheel, [roll, yaw]) of the tread there [rad m-1]
 
 
 @dataclass
@@ -833,7 +881,8 @@ def wheelset_modes(geometry, *, max_frequency, refinement, n_axle_samples, max_h
             polar_total = float(spin @ h.M @ spin)
         ops = centreline_operators(h.basis, geometry, np.concatenate([y, py]))
         shapes = [op @ h.phi for op in ops]  # deflection, slope, axial, twist; (samples + points) x modes
-        rows += _harmonic_rows(h, shapes, y, geometry)
+        tread = [op @ h.phi for op in tread_operators(h.basis, geometry, py[:2])] if n == 1 else None
+        rows += _harmonic_rows(h, shapes, y, geometry, tread=tread)
     rows.sort(key=lambda row: (row["frequency"], row["harmonic"]))
     n_y = len(y)
     deflection, slope, axial, twist = (
@@ -855,6 +904,8 @@ def wheelset_modes(geometry, *, max_frequency, refinement, n_axle_samples, max_h
         point_slope=slope[:, n_y:],
         point_axial=axial[:, n_y:],
         point_twist=twist[:, n_y:],
+        tread_displacement=np.array([r["tread_displacement"] for r in rows]),
+        tread_rotation=np.array([r["tread_rotation"] for r in rows]),
         total_mass=total,
         wheel=dict(mass=mw, centre_y=yc, polar_inertia=polar, diametral_inertia=diametral),
         n_dof=h.basis.N,
@@ -864,8 +915,10 @@ def wheelset_modes(geometry, *, max_frequency, refinement, n_axle_samples, max_h
     )
 
 
-def _harmonic_rows(h, shapes, y, geometry):
-    """One record per 3-D mode of harmonic ``h``: frequency, label, plane and centreline shapes."""
+def _harmonic_rows(h, shapes, y, geometry, tread=None):
+    """One record per 3-D mode of harmonic ``h``: frequency, label, plane, centreline shapes and,
+    for n = 1 with ``tread`` (:func:`tread_operators` applied to ``h.phi``), the tread motion at
+    the wheels (:func:`tread_motion`; zero otherwise)."""
     n, n_y = h.harmonic, len(y)
     deflection, slope, axial, twist = shapes
     Ur, Ut, Uy = h.basis.split_indices()
@@ -903,6 +956,11 @@ def _harmonic_rows(h, shapes, y, geometry):
                 spair = (zero, s) if plane == "vertical" else (s, zero)
             else:
                 pair, spair = (zero, zero), (zero, zero)
+            if n == 1 and tread is not None:
+                displacement, rotation = tread_motion([sign * t[:, k : k + 1] for t in tread], plane)
+                displacement, rotation = displacement[0], rotation[0]
+            else:
+                displacement, rotation = np.zeros((2, 3)), np.zeros((2, 2))
             rows.append(
                 dict(
                     frequency=h.frequency[k],
@@ -914,6 +972,8 @@ def _harmonic_rows(h, shapes, y, geometry):
                     slope=np.stack(spair, axis=-1),
                     axial=a if n == 0 else zero,
                     twist=t if n == 0 else zero,
+                    tread_displacement=displacement,
+                    tread_rotation=rotation,
                 )
             )
     for row in rows:

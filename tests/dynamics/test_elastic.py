@@ -76,7 +76,7 @@ def test_bad_modal_datasets_name_both_sources(modes, values):
         elastic_wheelset(modes, LABELS, values["vehicle"], 0.02, wheel_y=0.75, journal_y=1.1)
 
 
-def coupled(values, modes, model, duration=0.1, speed_kmh=300.0):
+def coupled(values, modes, model, duration=0.1, speed_kmh=300.0, **case_settings):
     # wheelset_mass: vehicle: both models with the vehicle set's rigid-body wheelset (2200 kg), as
     # the study's cases; the FE default would refuse the 1044 kg bare FE wheelset
     case = {
@@ -85,6 +85,7 @@ def coupled(values, modes, model, duration=0.1, speed_kmh=300.0):
         "time_step": CONFIG["cases"]["harmonic_v300"]["time_step"],
         "excitation": {"type": "harmonic", "wavelength": 1.18, "amplitude": 5.0e-5},
         "wheelset_mass": "vehicle",
+        **case_settings,
     }
     settings = {**CONFIG["dynamics"], "lead_in": 0.05}
     built = build(
@@ -167,3 +168,28 @@ def test_numerical_floor_is_far_below_the_bending_dynamics(decomposition):
     total = F["elastic"] - F["rigid"]
     parts = (F["elastic_qs"] - F["rigid"]) + (F["elastic"] - F["elastic_qs"])
     np.testing.assert_allclose(parts, total, atol=1e-9 * float(F["rigid"].mean()))
+
+
+@pytest.mark.parametrize("kinematics", ["fe_tread", "axle_slope"])
+def test_wheel_roll_follows_the_chosen_wheel_kinematics(values, modes, kinematics):
+    # fe_tread: each wheel rolls with the FE tread rotation of the modes; axle_slope: with the axle
+    # slope at the wheel centre (the study's rigid wheel perpendicular to the axle; spline of the
+    # centreline samples at the vehicle's wheel position against the FE point value: 1e-7)
+    ds = coupled(values, modes, "elastic", duration=0.05, wheel_kinematics=kinematics)
+    assert ds.attrs["wheel_kinematics"] == kinematics
+    q = ds.modal_coordinate.sel(wheelset=1).values  # (time, mode)
+    index = [list(modes.label.values).index(x) for x in ds.elastic_mode.values]
+    for vehicle_side, point in (("left", "right_wheel"), ("right", "left_wheel")):  # vehicle y > 0: FE y > 0
+        assert (float(modes.y.sel(point=point)) > 0) == (vehicle_side == "left")
+        if kinematics == "fe_tread":
+            per_mode = modes.tread_rotation.sel(wheel=point, rotation="roll").values[index]
+        else:
+            per_mode = modes.point_slope.sel(point=point, direction="z").values[index]
+        np.testing.assert_allclose(
+            ds.wheel_roll_deformation.sel(wheelset=1, side=vehicle_side), q @ per_mode, rtol=1e-6, atol=1e-15
+        )
+
+
+def test_unknown_wheel_kinematics_is_refused(values, modes):
+    with pytest.raises(CaseError, match="wheel_kinematics .* must be one of"):
+        coupled(values, modes, "elastic", wheel_kinematics="flexible")

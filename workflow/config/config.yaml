@@ -67,6 +67,11 @@ dynamics:
   timoshenko_branches: lower  # keep the deflection branch of each vertical rail mode (the shear branch starts at 5.7 kHz)
   residual_compliance: true   # static compliance of the rail modes left out, in series with the Hertz contact
   elastic_modes: [first_bending_vertical, first_bending_lateral]
+  # how the elastic wheelset moves its wheels (dynamics.simulate.WHEEL_KINEMATICS): fe_tread, with
+  # the FE tread motion at the nominal contact point (the web's flexibility included), or
+  # axle_slope, rigid wheels perpendicular to the deformed axle (the study's assumption); a case
+  # may set its own
+  wheel_kinematics: fe_tread
   # factor on the elastic modes' frequencies of the floor pair (models elastic_stiff and
   # elastic_stiff_qs, dynamics.simulate.WHEELSET_MODELS): the bending dynamics vanish, their
   # difference is the numerical floor of DIFF_dyn = EW - EW-qs. 100: omega dt = 1.84 at 117 Hz and

@@ -80,6 +80,7 @@ properties:
       time_step: {type: number, exclusiveMinimum: 0}
       lead_in: {type: number, exclusiveMinimum: 0}
       floor_frequency_factor: {type: number, minimum: 1}
+      wheel_kinematics: {enum: [fe_tread, axle_slope]}
       output_step: {type: number, exclusiveMinimum: 0}
       end_margin: {type: number, exclusiveMinimum: 0}
       track_modes_per_bay: {type: integer, minimum: 1}
@@ -107,6 +108,7 @@ properties:
         time_step: {type: number, exclusiveMinimum: 0}
         duration: {type: number, exclusiveMinimum: 0}
         wheelset_mass: {enum: [fe, vehicle], default: fe}
+        wheel_kinematics: {enum: [fe_tread, axle_slope]}
         elastic_basis:
           type: object
           additionalProperties: false
