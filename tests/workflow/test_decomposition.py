@@ -93,12 +93,24 @@ def test_report_rows_give_the_dynamic_ratio_and_the_floor():
             "amplitude": (("case", "component"), amplitude),
             "speed": ("case", [200 / 3.6, 300 / 3.6, 500 / 3.6]),
             "floor_frequency_factor": ("case", [100.0] * 3),
+            "excitation_wavelength": ("case", [1.18] * 3),
         },
         coords={"case": cases, "component": components},
     )
-    rows = build_report.decomposition_rows(ds, cases[:2], cases[2:])
+    rows = build_report.decomposition_rows(ds, cases[:2], cases[2:], f_b=117.0, sleeper_spacing=0.6)
     ratio = next(r for r in rows if r.statement.startswith("DIFF_dyn amplitude, harmonic_v500"))
     assert ratio.pipeline.startswith(f"{1300 / 125:.2f} (1300 N / 125 N)")
+    # 200 km/h: v/d = 92.6 Hz, -21 % from 117 Hz; 300 km/h: v/d = 138.9 Hz, +19 %: both off resonance
+    assert "harmonic_v200 nearest line v/d = 92.6 Hz (-21 %)" in ratio.explanation
+    assert "harmonic_v300 nearest line v/d = 138.9 Hz (+19 %)" in ratio.explanation
+    assert "NOT off resonance" not in ratio.explanation
+    # with a 92 Hz bending frequency, 200 km/h is resonant with the sleeper passing
+    ratio = next(
+        r
+        for r in build_report.decomposition_rows(ds, cases[:2], cases[2:], f_b=92.0, sleeper_spacing=0.6)
+        if r.statement.startswith("DIFF_dyn")
+    )
+    assert "harmonic_v200 nearest line v/d = 92.6 Hz (+1 %, within 15 %: NOT off resonance)" in ratio.explanation
     floor = rows[-1]
     # the largest floor (0.5 N, harmonic_v500) over the resonant DIFF_dyn (1300 N)
     assert floor.pipeline.startswith(f"{100 * 0.5 / 1300:.3g} %") and "met" in floor.explanation

@@ -121,9 +121,24 @@ def difference_rows(harmonic, reference_cases, resonance_cases, f_b):
     return rows
 
 
-def decomposition_rows(decomposition, reference_cases, resonance_cases):
+OFF_RESONANCE = 0.15
+"""A reference case is off resonance when no excitation line (v/lambda, v/d, 2v/d) lies within
+this fraction of the bending frequency."""
+
+
+def nearest_line(speed, wavelength, sleeper_spacing, f_b):
+    """The excitation line (v/lambda, v/d, 2v/d) [Hz] nearest the bending frequency, its name and
+    relative distance."""
+    lines = {"v/lambda": speed / wavelength, "v/d": speed / sleeper_spacing, "2v/d": 2 * speed / sleeper_spacing}
+    name = min(lines, key=lambda k: abs(lines[k] - f_b))
+    return name, lines[name], (lines[name] - f_b) / f_b
+
+
+def decomposition_rows(decomposition, reference_cases, resonance_cases, f_b=None, sleeper_spacing=None):
     """DIFF split per case (DIFF_static, DIFF_dyn, floor), DIFF_dyn at resonance over the
-    references, and the largest floor over the resonant DIFF_dyn (analyse_decomposition)."""
+    references, and the largest floor over the resonant DIFF_dyn (analyse_decomposition). With
+    ``f_b`` [Hz] and ``sleeper_spacing`` [m], the ratio rows say how far each reference's nearest
+    excitation line lies from the bending frequency (:data:`OFF_RESONANCE`)."""
     check_cases(decomposition, [*reference_cases, *resonance_cases], "report (analysis.decomposition.cases)")
     A = decomposition["amplitude"]
     rows = []
@@ -144,6 +159,15 @@ def decomposition_rows(decomposition, reference_cases, resonance_cases):
         )
     dynamic = A.sel(component="dynamic")
     reference = float(dynamic.sel(case=list(reference_cases)).mean())
+    references = ""
+    if f_b is not None and sleeper_spacing is not None:
+        checks = []
+        for case in reference_cases:
+            c = decomposition.sel(case=case)
+            name, f, distance = nearest_line(float(c["speed"]), float(c["excitation_wavelength"]), sleeper_spacing, f_b)
+            flag = "" if abs(distance) > OFF_RESONANCE else f", within {100 * OFF_RESONANCE:.0f} %: NOT off resonance"
+            checks.append(f"{case} nearest line {name} = {f:.1f} Hz ({100 * distance:+.0f} %{flag})")
+        references = "; references: " + ", ".join(checks)
     for case in resonance_cases:
         ratio = float(dynamic.sel(case=case)) / reference
         rows.append(
@@ -152,7 +176,7 @@ def decomposition_rows(decomposition, reference_cases, resonance_cases):
                 f"{STUDY['difference_ratio']:.0f}",
                 f"{ratio:.2f} ({float(dynamic.sel(case=case)):.0f} N / {reference:.0f} N)",
                 ratio / STUDY["difference_ratio"],
-                f"the bending dynamics alone; {comparison(ratio, STUDY['difference_ratio'])}",
+                f"the bending dynamics alone; {comparison(ratio, STUDY['difference_ratio'])}{references}",
             )
         )
     floor = A.sel(component="floor")
@@ -521,7 +545,11 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
         system_frequency_row(harmonic),
         bending_peak_row(harmonic, f_b),
         *contact_rows(mean, spread, reference, resonance),
-        *(decomposition_rows(decomposition, reference, resonance) if decomposition is not None else []),
+        *(
+            decomposition_rows(decomposition, reference, resonance, f_b, float(harmonic["sleeper_spacing"]))
+            if decomposition is not None
+            else []
+        ),
         *white_noise_rows(white_noise, f_b, track_modes),
     ]
     sensitivity_lines = []
