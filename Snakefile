@@ -36,6 +36,7 @@ rule all:
                         model=["rigid", "elastic"]),
                 *SENSITIVITY_OUTPUTS,
                 *DECOMPOSITION_RUNS,
+                *VARIANT_RUNS,
             ]
         ),
         "results/figures/fig03_wheelset_bending.png",
@@ -45,6 +46,7 @@ rule all:
         "results/analysis/harmonic.nc",
         "results/analysis/white_noise.nc",
         *(["results/analysis/decomposition.nc"] if DECOMPOSITION else []),
+        *(["results/analysis/variants.nc"] if VARIANTS else []),
         "results/figures/fig07_vertical_force.png",
         "results/figures/fig08_force_psd.png",
         "results/figures/fig09_contact_position.png",

@@ -224,8 +224,9 @@ def test_use_archive_schedules_no_fe_or_dynamics_job(archived_workflow):
     assert {"analyse_harmonic", "analyse_white_noise", "build_report", "plot_fig12_track_modes"} <= set(jobs)
     # without the switch the same targets need the FE and dynamics stages
     jobs = scheduled(snakemake(archived_workflow, "-n", "--quiet", "rules", targets=targets))
-    # (RW and EW of the report's 10 cases, EW-qs and the stiff pair of the 5 decomposition cases)
-    assert jobs.get("simulate_coupled") == 20 + 15 and "compute_track_modes" in jobs
+    # (RW and EW of the report's 10 cases, EW-qs and the stiff pair of the 5 decomposition cases,
+    # EW and EW-qs of the 2 model variants)
+    assert jobs.get("simulate_coupled") == 20 + 15 + 4 and "compute_track_modes" in jobs
 
 
 def test_checksum_mismatch_names_the_file(archived_workflow, tmp_path):

@@ -115,3 +115,61 @@ def test_report_rows_give_the_dynamic_ratio_and_the_floor():
     # the largest floor (0.5 N, harmonic_v500) over the resonant DIFF_dyn (1300 N)
     assert floor.pipeline.startswith(f"{100 * 0.5 / 1300:.3g} %") and "met" in floor.explanation
     assert "NOT" not in floor.explanation
+
+
+analyse_variants = load_script("analyse_variants")
+
+
+def variant_run(path, model, force_amplitude, contact_range, bending_amplitude):
+    """A run with the variables analyse_variants reads: a bending line in the vertical force, the
+    contact position and the first vertical bending coordinate."""
+    t = 0.2 + 2.5e-4 * np.arange(4001)
+    line = np.sin(2 * np.pi * BENDING * t)
+    shape = (t.size, 4, 2)
+    force = np.broadcast_to((6.0e4 + force_amplitude * line)[:, None, None], shape)
+    contact = np.broadcast_to((3e-3 + contact_range / 2 * line)[:, None, None], shape)
+    modal = np.zeros((t.size, 4, 2))
+    modal[:, :, 0] = bending_amplitude * line[:, None]
+    xr.Dataset(
+        {
+            "vertical_force": (("time", "wheelset", "side"), force.copy(), {"units": "N"}),
+            "wheel_contact_y": (("time", "wheelset", "side"), contact.copy(), {"units": "m"}),
+            "modal_coordinate": (("time", "wheelset", "elastic_mode"), modal, {"units": "kg1/2 m"}),
+        },
+        coords={
+            "time": t,
+            "wheelset": [1, 2, 3, 4],
+            "side": ["left", "right"],
+            "elastic_mode": ["first_bending_vertical", "first_bending_lateral"],
+        },
+        attrs={"model": model},
+    ).to_netcdf(path)
+    return path
+
+
+def test_variants_give_each_change_against_the_base(tmp_path):
+    # base: DIFF_dyn 900 N, contact range 0.2 mm, bending 4e-3; the variant: 450 N, 0.5 mm, 6e-3
+    built = {"base": (900.0, 2e-4, 4e-3), "axle_slope": (450.0, 5e-4, 6e-3)}
+    runs = {}
+    for name, (force, contact, bending) in built.items():
+        runs[name] = {
+            "elastic": variant_run(tmp_path / f"{name}_ew.nc", "elastic", force, contact, bending),
+            "elastic_qs": variant_run(tmp_path / f"{name}_qs.nc", "elastic_qs", 0.0, 0.0, 0.0),
+        }
+    settings = {
+        "case": "harmonic_v500",
+        "variants": {"axle_slope": {"wheel_kinematics": "axle_slope"}},
+        "channel": CHANNEL,
+    }
+    analyse_variants.main(runs, tmp_path / "variants.nc", settings, tmp_path / "v.log")
+    with xr.open_dataset(tmp_path / "variants.nc") as ds:
+        v = ds.sel(variant="axle_slope")
+        # sampled sines: crests within 1 - cos(pi f dt) = 0.1 % at 117 Hz
+        assert float(v.dynamic_difference_amplitude) == pytest.approx(450.0, rel=2e-3)
+        assert float(v.dynamic_difference_amplitude_change) == pytest.approx(-0.5, abs=2e-3)
+        assert float(v.contact_position_range_change) == pytest.approx(1.5, abs=5e-3)
+        assert float(v.bending_amplitude_change) == pytest.approx(0.5, abs=2e-3)
+        assert str(v.settings.values) == "wheel_kinematics: axle_slope"
+        lines = build_report.variants_section(ds.load())
+    row = next(line for line in lines if line.startswith("| axle_slope"))
+    assert "| -50.0 % |" in row and "+150.0 %" in row

@@ -93,8 +93,10 @@ def test_dynamics_setting_reruns_the_simulations(touched, tmp_path):
     # rigid and elastic)
     config = yaml.safe_load((REPOSITORY / "workflow" / "config" / "config.yaml").read_text())
     # RW and EW of every case and sweep speed, and EW-qs and the stiff pair of the decomposition cases
-    runs = 2 * (len(config["cases"]) + len(config["sweep"]["speeds_kmh"])) + 3 * len(
-        config["analysis"]["decomposition"]["cases"]
+    runs = (
+        2 * (len(config["cases"]) + len(config["sweep"]["speeds_kmh"]))
+        + 3 * len(config["analysis"]["decomposition"]["cases"])
+        + 2 * len(config["analysis"]["variants"]["variants"])  # EW and EW-qs of each model variant
     )
     jobs = scheduled(with_override(touched, tmp_path, "dynamics:\n  output_step: 5.0e-4\n"))
     assert jobs.get("simulate_coupled") == runs and "compute_wheelset_modes" not in jobs
@@ -146,8 +148,10 @@ def edited(touched):
 def test_track_library_edit_reruns_the_simulations_not_the_fe_stage(touched, edited):
     config = yaml.safe_load((REPOSITORY / "workflow" / "config" / "config.yaml").read_text())
     # RW and EW of every case and sweep speed, and EW-qs and the stiff pair of the decomposition cases
-    runs = 2 * (len(config["cases"]) + len(config["sweep"]["speeds_kmh"])) + 3 * len(
-        config["analysis"]["decomposition"]["cases"]
+    runs = (
+        2 * (len(config["cases"]) + len(config["sweep"]["speeds_kmh"]))
+        + 3 * len(config["analysis"]["decomposition"]["cases"])
+        + 2 * len(config["analysis"]["variants"]["variants"])  # EW and EW-qs of each model variant
     )
     edited("dynamics/track/model.py")
     jobs = scheduled(snakemake(touched, "-n", "--quiet", "rules"))

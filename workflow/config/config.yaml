@@ -193,6 +193,14 @@ analysis:
   # (bending dynamics), with the numerical floor of the stiff pair (dynamics.floor_frequency_factor)
   decomposition:
     cases: [harmonic_v200, harmonic_v300, harmonic_v400, harmonic_v500, resonance_v500]
+  # model variants (report table "Model variants"): each switches one modelling choice against the
+  # case as configured; EW and EW-qs runs of each, named {case}-{variant}; a variant holds case settings
+  variants:
+    case: harmonic_v500
+    variants:
+      axle_slope: {wheel_kinematics: axle_slope}       # the study's rigid wheels perpendicular to the axle
+      static_correction:                               # the one-mode basis with its static correction modes
+        elastic_basis: {modes: [first_bending_vertical, first_bending_lateral], static_correction: true}
   figures:
     harmonic_cases: [harmonic_v200, harmonic_v300, harmonic_v400, harmonic_v500]
     passing_periods: 6                   # time histories: the last 6 passing periods (6 wavelengths of track)

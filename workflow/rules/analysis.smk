@@ -88,6 +88,41 @@ if DECOMPOSITION:
             "../scripts/analyse_decomposition.py"
 
 
+VARIANT_CASES = variant_cases()
+VARIANT_RUN_CASES = (
+    [config["analysis"]["variants"]["case"], *VARIANT_CASES] if VARIANT_CASES else []
+)
+"""Run case names of the model variants: the base case first, then ``{case}-{variant}``."""
+VARIANT_RUNS = [f"results/dynamics/{c}/{m}.nc" for c in VARIANT_CASES for m in ("elastic", "elastic_qs")]
+"""The variants' own runs (the base case's are the decomposition's or the harmonic cases')."""
+VARIANTS = bool(VARIANT_CASES) and archive_holds(VARIANT_RUNS)
+if VARIANT_CASES and not VARIANTS:
+    from snakemake.logging import logger
+
+    logger.warning(
+        "use_archive=true: the archive holds no model-variant runs (analysis.variants); the report leaves "
+        "its table out: rebuild the archive (rule build_archive) from a full run to include it"
+    )
+
+if VARIANTS:
+
+    rule analyse_variants:
+        input:
+            elastic=stage_input([f"results/dynamics/{c}/elastic.nc" for c in VARIANT_RUN_CASES]),
+            elastic_qs=stage_input([f"results/dynamics/{c}/elastic_qs.nc" for c in VARIANT_RUN_CASES]),
+        output:
+            "results/analysis/variants.nc",
+        params:
+            library=library_source("analyse_variants.py"),
+            settings={**config["analysis"]["variants"], "channel": config["analysis"]["channel"]},
+        log:
+            "results/logs/analyse_variants.log",
+        benchmark:
+            "results/benchmarks/analyse_variants.tsv"
+        script:
+            "../scripts/analyse_variants.py"
+
+
 rule plot_fig07_vertical_force:
     input:
         "results/analysis/harmonic.nc",

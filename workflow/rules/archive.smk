@@ -8,6 +8,7 @@ ARCHIVE_CASES = {
     "figures": config["analysis"]["figures"]["harmonic_cases"],
     "creepage": config["analysis"]["figures"]["creepage_case"],
     "sweep": [*sweep_cases(), config["sweep"]["resonance_case"]],
+    "variants": [config["analysis"]["variants"]["case"]] if "variants" in config["analysis"] else [],
 }
 ARCHIVE_RUN_CASES = analysis_cases(
     list(dict.fromkeys([*ARCHIVE_CASES["harmonic"], *ARCHIVE_CASES["white_noise"],
@@ -24,7 +25,9 @@ ARCHIVE_DECOMPOSITION_MODELS = [m for m in DECOMPOSITION_MODELS if m not in ("ri
 ARCHIVE_DECOMPOSITION_RUNS = [
     f"results/dynamics/{case}/{model}.nc" for case in DECOMPOSITION_CASES for model in ARCHIVE_DECOMPOSITION_MODELS
 ]
-"""The decomposition's EW-qs and stiff-pair runs (its RW and EW runs are the harmonic cases')."""
+ARCHIVE_EXTRA_RUNS = list(dict.fromkeys([*ARCHIVE_DECOMPOSITION_RUNS, *VARIANT_RUNS]))
+"""The decomposition's EW-qs and stiff-pair runs (its RW and EW runs are the harmonic cases') and
+the model variants' runs."""
 
 if not use_archive():
 
@@ -39,7 +42,7 @@ if not use_archive():
             parameter_sets=PIPELINE_PARAMETER_SETS,
             sensitivity_modes=SENSITIVITY_OUTPUTS[:1],
             sensitivity_elastic=SENSITIVITY_OUTPUTS[1:],
-            decomposition=ARCHIVE_DECOMPOSITION_RUNS,
+            extra_runs=ARCHIVE_EXTRA_RUNS,
         output:
             manifest="results/archive/MANIFEST.sha256",
             library="results/archive/LIBRARY.sha256",
@@ -51,14 +54,13 @@ if not use_archive():
                 *expand("results/archive/dynamics/{case}/{model}.nc", case=ARCHIVE_RUN_CASES, model=["rigid", "elastic"]),
                 *(path.replace("results/", "results/archive/", 1) for path in PIPELINE_PARAMETER_SETS),
                 *(path.replace("results/", "results/archive/", 1) for path in SENSITIVITY_OUTPUTS),
-                *(path.replace("results/", "results/archive/", 1) for path in ARCHIVE_DECOMPOSITION_RUNS),
+                *(path.replace("results/", "results/archive/", 1) for path in ARCHIVE_EXTRA_RUNS),
             ],
         params:
             library=library_source("build_archive.py"),
             run_cases=ARCHIVE_RUN_CASES,
             sensitivity_cases=SENSITIVITY_CASES,
-            decomposition_cases=DECOMPOSITION_CASES,
-            decomposition_models=ARCHIVE_DECOMPOSITION_MODELS,
+
             cases=ARCHIVE_CASES,
             channel=config["analysis"]["channel"],
         log:

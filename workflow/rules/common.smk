@@ -28,10 +28,33 @@ def sweep_cases():
     return [f"sweep_v{speed}" for speed in config["sweep"]["speeds_kmh"]] if "sweep" in config else []
 
 
+VARIANT_SEPARATOR = "-"
+"""Joins a case and a model variant into a run's case name, ``{case}-{variant}`` (config
+``analysis.variants``); case and variant names must not contain it."""
+
+
+def variant_cases():
+    """``{run case name: (base case, variant)}`` of config ``analysis.variants``, names checked."""
+    if "variants" not in config["analysis"]:
+        return {}
+    block = config["analysis"]["variants"]
+    base = analysis_cases([block["case"]], "analysis.variants.case")[0]
+    names = [base, *block["variants"]]
+    bad = [n for n in names if VARIANT_SEPARATOR in n]
+    if bad:
+        raise ValueError(f"config analysis.variants: names {bad} must not contain '{VARIANT_SEPARATOR}'")
+    return {f"{base}{VARIANT_SEPARATOR}{v}": (base, v) for v in block["variants"]}
+
+
 def case_config(wildcards):
-    """Config block of one simulation case: a case of config ``cases`` or a sweep case ``sweep_v{speed}``."""
+    """Config block of one simulation case: a case of config ``cases``, a sweep case
+    ``sweep_v{speed}``, or a model variant ``{case}-{variant}`` (the case with the variant's
+    settings, config ``analysis.variants``)."""
     if wildcards.case in config["cases"]:
         return config["cases"][wildcards.case]
+    if wildcards.case in variant_cases():
+        base, variant = variant_cases()[wildcards.case]
+        return {**config["cases"][base], **config["analysis"]["variants"]["variants"][variant]}
     if wildcards.case in sweep_cases():
         sweep = config["sweep"]
         i = sweep_cases().index(wildcards.case)
@@ -44,7 +67,8 @@ def case_config(wildcards):
         return case
     raise ValueError(
         f"unknown simulation case '{wildcards.case}': expected one of {sorted(config['cases'])} "
-        f"(workflow/config/config.yaml, cases) or a sweep case {sweep_cases()} (sweep.speeds_kmh)"
+        f"(workflow/config/config.yaml, cases), a sweep case {sweep_cases()} (sweep.speeds_kmh) or a "
+        f"model variant {sorted(variant_cases())} (analysis.variants)"
     )
 
 

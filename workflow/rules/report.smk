@@ -14,6 +14,7 @@ rule build_report:
         harmonic="results/analysis/harmonic.nc",
         white_noise="results/analysis/white_noise.nc",
         **({"decomposition": "results/analysis/decomposition.nc"} if DECOMPOSITION else {}),
+        **({"variants": "results/analysis/variants.nc"} if VARIANTS else {}),
         wheelset_modes=stage_input("results/fem/wheelset_modes.nc"),
         track_modes=stage_input("results/fem/track_modes.nc"),
         rigid=stage_input(expand("results/dynamics/{case}/rigid.nc", case=REPORT_CASES)),

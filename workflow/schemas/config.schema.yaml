@@ -177,6 +177,16 @@ properties:
         additionalProperties: false
         properties:
           cases: {type: array, items: {type: string}, minItems: 1, uniqueItems: true}
+      variants:
+        type: object
+        required: [case, variants]
+        additionalProperties: false
+        properties:
+          case: {type: string}
+          variants:
+            type: object
+            minProperties: 1
+            additionalProperties: {type: object, minProperties: 1}
       figures:
         type: object
         required: [harmonic_cases, passing_periods, creepage_case, max_frequency]

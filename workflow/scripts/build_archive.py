@@ -11,7 +11,9 @@ coordinates), on the whole time base (the spectra need the full output
 rate). The wheelset sensitivity (config ``sensitivity``) keeps its FE modes
 ``fem/wheelset_sensitivity/wheelset_modes.nc`` as a byte copy and its EW runs
 ``dynamics/wheelset_sensitivity/{case}/elastic.nc`` with the vertical force of the analysed wheel;
-the DIFF decomposition's EW-qs and stiff-pair runs ``dynamics/{case}/{model}.nc`` the same force.
+the DIFF decomposition's EW-qs and stiff-pair runs and the model variants' runs
+``dynamics/{case}/{model}.nc`` (:data:`EXTRA_RUN_VARIABLES`) that force, the contact position and the
+modal coordinates of the analysed wheel.
 ``MANIFEST.sha256`` lists every file in ``sha256sum`` format, relative to the archive folder
 (``cd results/archive && sha256sum -c MANIFEST.sha256``). ``LIBRARY.sha256`` lists, in the same
 format, the library-source hash (``library_sha256`` attribute) of each rule whose datasets were
@@ -41,6 +43,8 @@ TRACK_MODES = "fem/track_modes.nc"
 RUN = "dynamics/{case}/{model}.nc"
 SENSITIVITY_MODES = "fem/wheelset_sensitivity/wheelset_modes.nc"
 SENSITIVITY_RUN = "dynamics/wheelset_sensitivity/{case}/elastic.nc"
+EXTRA_RUN_VARIABLES = ("vertical_force", "wheel_contact_y", "modal_coordinate")
+"""Signals kept of the decomposition's and the variants' runs (analyse_decomposition, analyse_variants)."""
 MANIFEST = "MANIFEST.sha256"
 LIBRARY = "LIBRARY.sha256"
 PRODUCING_RULE = {
@@ -91,6 +95,11 @@ def run_selection(cases, channel):
             entry = selection.setdefault(case, {"variables": [], "sides": []})
             entry["variables"] += [v for v in variables if v not in entry["variables"]]
             entry["sides"] = [s for s in SIDES if s in entry["sides"] or s in sides]
+    for case in cases.get("variants", []):  # the variants' base case: its EW modal coordinates
+        entry = selection.setdefault(case, {"variables": [], "sides": []})
+        entry["variables"] += [v for v in ("vertical_force", "wheel_contact_y") if v not in entry["variables"]]
+        entry["sides"] = [s for s in SIDES if s in entry["sides"] or s == channel["side"]]
+        entry["elastic_variables"] = ["modal_coordinate"]
     for case in cases.get("sweep", []):
         entry = selection.setdefault(case, {"variables": [], "sides": []})
         entry["variables"] += [] if "vertical_force" in entry["variables"] else ["vertical_force"]
@@ -209,6 +218,14 @@ def archive_sensitivity(root, sensitivity, channel):
     return written
 
 
+def extra_runs(paths):
+    """``{case: {model: path}}`` from run paths ``.../dynamics/{case}/{model}.nc``."""
+    runs = {}
+    for path in map(Path, paths):
+        runs.setdefault(path.parent.name, {})[path.stem] = path
+    return runs
+
+
 def force_of_channel(source, channel):
     """Archived copy of a run with the vertical force of the analysed wheel only."""
     with xr.open_dataset(source) as ds:
@@ -217,13 +234,14 @@ def force_of_channel(source, channel):
         )
 
 
-def main(inputs, runs, root, selection, channel, log_path, parameter_sets=(), sensitivity=None, decomposition=None):
+def main(inputs, runs, root, selection, channel, log_path, parameter_sets=(), sensitivity=None, extra_runs=None):
     """Write the archive under ``root``.
 
     ``inputs``: paths of wheelset_modes, track_modes, receptance, geometry; ``runs``:
     ``{case: {"rigid": path, "elastic": path}}``; ``selection`` from :func:`run_selection`;
     ``sensitivity``: ``{"wheelset_modes": path, "elastic": {case: path}}`` or None;
-    ``decomposition``: ``{case: {model: path}}`` of the EW-qs and stiff-pair runs, or None.
+    ``extra_runs``: ``{case: {model: path}}`` of the decomposition's EW-qs and stiff-pair runs and
+    the model variants' runs, or None.
     """
     logging.basicConfig(filename=log_path, level=logging.INFO, format="%(asctime)s %(message)s", force=True)
     root = Path(root)
@@ -257,10 +275,18 @@ def main(inputs, runs, root, selection, channel, log_path, parameter_sets=(), se
         written += archive_sensitivity(root, sensitivity, channel)
         sources["compute_wheelset_modes"].append(sensitivity["wheelset_modes"])
         sources["simulate_coupled"] += list(sensitivity["elastic"].values())
-    for case, models in (decomposition or {}).items():
+    for case, models in (extra_runs or {}).items():
         for model, source in models.items():
             target = root / RUN.format(case=case, model=model)
-            write_netcdf(force_of_channel(source, channel), target)
+            with xr.open_dataset(source) as ds:
+                out = reduce_run(
+                    ds.load(),
+                    source,
+                    variables=EXTRA_RUN_VARIABLES,
+                    wheelset=channel["wheelset"],
+                    sides=[channel["side"]],
+                )
+            write_netcdf(out, target)
             written.append(target)
             sources["simulate_coupled"].append(source)
     write_text(root / LIBRARY, library_record(sources))
@@ -292,11 +318,5 @@ if __name__ == "__main__":  # true when Snakemake runs the script; false on impo
             }
             if sm.params.sensitivity_cases
             else None,
-            decomposition={
-                case: dict(zip(sm.params.decomposition_models, paths))
-                for case, paths in zip(
-                    sm.params.decomposition_cases,
-                    np.reshape(list(sm.input.decomposition), (len(sm.params.decomposition_cases), -1)).tolist(),
-                )
-            },
+            extra_runs=extra_runs(list(sm.input.extra_runs)),
         )

@@ -42,6 +42,16 @@ SLEEPER_LABELS = ("v/d (sleeper passing)", "2v/d (sleeper passing, 2nd harmonic)
 BENDING_PEAK = "wheelset first bending"
 AGREEMENT = 0.2
 """Relative deviation from the study's value within which a row says "agrees" (20 %)."""
+REPORT_INPUTS = (
+    "harmonic",
+    "white_noise",
+    "decomposition",
+    "variants",
+    "wheelset_modes",
+    "track_modes",
+    "sensitivity",
+)
+"""Datasets the report reads (decomposition, variants and sensitivity where the workflow has them)."""
 
 
 @dataclass
@@ -193,6 +203,31 @@ def decomposition_rows(decomposition, reference_cases, resonance_cases, f_b=None
         )
     )
     return rows
+
+
+def variants_section(variants):
+    """Markdown lines of the model-variant table (rule analyse_variants): each variant against the
+    case as configured."""
+    lines = [
+        f"## Model variants at {variants.attrs.get('case', '')}",
+        "",
+        "Each row switches one modelling choice of the case as configured (base); EW and EW-qs runs of "
+        f"each, channel {variants.attrs.get('channel', '')}. DIFF_dyn = EW - EW-qs of the vertical force.",
+        "",
+        "| variant | settings | DIFF_dyn amplitude [N] | change | EW contact-position range [mm] | change | "
+        "first bending amplitude [kg1/2 mm] | change |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for name in variants["variant"].values.tolist():
+        v = variants.sel(variant=name)
+        lines.append(
+            f"| {name} | {v['settings'].item()} | {float(v['dynamic_difference_amplitude']):.1f} | "
+            f"{100 * float(v['dynamic_difference_amplitude_change']):+.1f} % | "
+            f"{1e3 * float(v['contact_position_range']):.3f} | "
+            f"{100 * float(v['contact_position_range_change']):+.1f} % | "
+            f"{1e3 * float(v['bending_amplitude']):.3f} | {100 * float(v['bending_amplitude_change']):+.1f} % |"
+        )
+    return [*lines, ""]
 
 
 def sensitivity_section(harmonic, sensitivity, f_b, settings, descriptions):
@@ -552,6 +587,10 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
         ),
         *white_noise_rows(white_noise, f_b, track_modes),
     ]
+    variant_lines = []
+    if "variants" in inputs:
+        with xr.open_dataset(inputs["variants"]) as ds:
+            variant_lines = variants_section(ds.load())
     sensitivity_lines = []
     if "sensitivity" in inputs:
         with xr.open_dataset(inputs["sensitivity"]) as ds:
@@ -580,6 +619,7 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
         "",
         *statement_table(rows),
         "",
+        *variant_lines,
         *sensitivity_lines,
         "## Figures",
         "",
@@ -631,7 +671,15 @@ if __name__ == "__main__":  # true when Snakemake runs the script; false on impo
         main(
             {
                 k: sm.input[k]
-                for k in ("harmonic", "white_noise", "decomposition", "wheelset_modes", "track_modes", "sensitivity")
+                for k in (
+                    "harmonic",
+                    "white_noise",
+                    "decomposition",
+                    "variants",
+                    "wheelset_modes",
+                    "track_modes",
+                    "sensitivity",
+                )
                 if k in sm.input.keys()
             },
             {c: {"rigid": r, "elastic": e} for c, r, e in zip(cases, sm.input.rigid, sm.input.elastic)},
