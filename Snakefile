@@ -1,6 +1,7 @@
 # Wheelset bending and wheel/rail contact: full reproduction pipeline.
-# Run from the repository root: `snakemake --cores 2`; figures and report from the committed
-# archive only: `snakemake --cores 2 --config use_archive=true`.
+# Run from the repository root: `snakemake` (settings of workflow/profiles/default, e.g. every core;
+# `--cores N` overrides); figures and report from the committed archive only:
+# `snakemake --config use_archive=true`.
 from snakemake.utils import validate
 
 from parameters.config import check_finite

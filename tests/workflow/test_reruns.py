@@ -24,7 +24,8 @@ COMPUTE = re.compile(r"^(compute_\w+|simulate_coupled)$")
 
 
 def workflow_copy(destination):
-    """Copy the repository's tracked and untracked-but-not-ignored files to ``destination``."""
+    """Copy the repository's tracked and untracked-but-not-ignored files to ``destination`` (symbolic
+    links as links)."""
     listed = subprocess.run(
         ["git", "ls-files", "--cached", "--others", "--exclude-standard", "-z"],
         cwd=REPOSITORY,
@@ -34,7 +35,10 @@ def workflow_copy(destination):
     ).stdout
     for name in filter(None, listed.split("\0")):
         source = REPOSITORY / name
-        if source.is_file():
+        if source.is_symlink():  # profiles -> workflow/profiles and the links of .test/, kept as links
+            (destination / name).parent.mkdir(parents=True, exist_ok=True)
+            (destination / name).symlink_to(source.readlink())
+        elif source.is_file():
             (destination / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(source, destination / name)
     return destination
