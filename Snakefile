@@ -52,3 +52,5 @@ rule all:
         "results/report.md",
         "results/report.html",
     default_target: True
+    message:
+        "every output of the reproduction is up to date"

@@ -115,7 +115,12 @@ def test_mtime_trigger_alone_ignores_a_params_change(touched, tmp_path):
 )
 def test_slurm_profile_dry_run(tmp_path):
     root = workflow_copy(tmp_path)
+    # a rule's message: takes the place of Snakemake's job block, which lists the resources: drop
+    # the messages in the copy to read them
+    for rules in (root / "workflow" / "rules").glob("*.smk"):
+        rules.write_text(re.sub(r"\n +message:\n +\"[^\n]*\"", "", rules.read_text()))
     run = snakemake(root, "-n", "--profile", "workflow/profiles/slurm")
+    assert "workflow specific profile profiles/default" in run.stderr  # both profiles apply
     assert run.returncode == 0, run.stdout + run.stderr
     blocks = run.stdout.split("\nrule ")
     profile = yaml.safe_load((root / "workflow/profiles/slurm/config.yaml").read_text())

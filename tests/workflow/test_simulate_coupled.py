@@ -1,6 +1,7 @@
 """Rule simulate_coupled's script: bad inputs stop a run before it starts, naming the file."""
 
 import hashlib
+import io
 from pathlib import Path
 
 import numpy as np
@@ -92,3 +93,32 @@ def test_irregularity_file_hash_is_recorded(tmp_path):
     with xr.open_dataset(tmp_path / "run.nc") as ds:
         recorded = dict(item.split(":") for item in ds.attrs["input_sha256"].split("; "))
     assert recorded["track.txt"] == hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_progress_bar_goes_to_the_log_not_the_console(tmp_path, capfd):
+    # the rule runs with progress=True: the bar must not reach the console (two jobs' bars interleave there)
+    path = irregularity_file(tmp_path / "track.txt", 80.0)
+    inputs = {**shipped_inputs(), "irregularity": str(path)}
+    table = {**CONFIG["dynamics"]["contact_table"], "n_lateral": 121}
+    settings = {**CONFIG["dynamics"], "lead_in": 0.002, "contact_table": table}
+    log = tmp_path / "run.log"
+    simulate_coupled.main(
+        inputs, str(tmp_path / "run.nc"), "probe", file_case(path, 0.002), settings, "rigid", str(log), progress=True
+    )
+    console = capfd.readouterr()
+    assert "simulated time" not in console.err + console.out
+    lines = log.read_text().splitlines()
+    assert "\r" not in log.read_text()
+    bars = [line for line in lines if line.startswith("simulated time")]
+    assert bars and "100%" in bars[-1], lines
+    assert any("integrated" in line for line in lines)  # the logging records are still there
+
+
+def test_progress_lines_write_at_most_one_line_per_interval_and_the_last_state():
+    out, now = io.StringIO(), [0.0]
+    lines = simulate_coupled.ProgressLines(out, interval=5.0, clock=lambda: now[0])
+    for t in range(23):  # a redraw per second of wall time, as tqdm writes it, then the closing newline
+        now[0] = float(t)
+        lines.write(f"\rsimulated time: {t}/22 ")
+    lines.write("\n")
+    assert out.getvalue().splitlines() == [f"simulated time: {t}/22" for t in (0, 5, 10, 15, 20, 22)]

@@ -28,6 +28,8 @@ rule analyse_harmonic:
     params:
         library=library_source("analyse_harmonic.py"),
         settings=analysis_settings("harmonic"),
+    message:
+        "analyse the harmonic runs -> {output}"
     log:
         "results/logs/analyse_harmonic.log",
     benchmark:
@@ -46,6 +48,8 @@ rule analyse_white_noise:
     params:
         library=library_source("analyse_white_noise.py"),
         settings=analysis_settings("white_noise"),
+    message:
+        "analyse the white-noise runs -> {output}"
     log:
         "results/logs/analyse_white_noise.log",
     benchmark:
@@ -63,6 +67,8 @@ rule plot_fig07_vertical_force:
         library=library_source("plot_fig07_vertical_force.py"),
         cases=FIGURE_CASES,
         passing_periods=config["analysis"]["figures"]["passing_periods"],
+    message:
+        "figure 7, vertical wheel/rail force -> {output}"
     log:
         "results/logs/plot_fig07_vertical_force.log",
     benchmark:
@@ -80,6 +86,8 @@ rule plot_fig08_force_psd:
         library=library_source("plot_fig08_force_psd.py"),
         cases=FIGURE_CASES,
         max_frequency=config["analysis"]["figures"]["max_frequency"],
+    message:
+        "figure 8, PSD of the vertical force -> {output}"
     log:
         "results/logs/plot_fig08_force_psd.log",
     benchmark:
@@ -99,6 +107,8 @@ rule plot_fig09_contact_position:
         cases=FIGURE_CASES,
         wheelset=config["analysis"]["channel"]["wheelset"],
         passing_periods=config["analysis"]["figures"]["passing_periods"],
+    message:
+        "figure 9, contact position -> {output}"
     log:
         "results/logs/plot_fig09_contact_position.log",
     benchmark:
@@ -118,6 +128,8 @@ rule plot_fig10_lateral_creepage:
         case=CREEPAGE_CASE,
         wheelset=config["analysis"]["channel"]["wheelset"],
         passing_periods=config["analysis"]["figures"]["passing_periods"],
+    message:
+        "figure 10, lateral creepage -> {output}"
     log:
         "results/logs/plot_fig10_lateral_creepage.log",
     benchmark:
@@ -134,6 +146,8 @@ rule plot_fig11_white_noise_spectra:
     params:
         library=library_source("plot_fig11_white_noise_spectra.py"),
         max_frequency=config["analysis"]["figures"]["max_frequency"],
+    message:
+        "figure 11, white-noise force spectra -> {output}"
     log:
         "results/logs/plot_fig11_white_noise_spectra.log",
     benchmark:
@@ -159,6 +173,8 @@ rule analyse_sweep:
     params:
         library=library_source("analyse_sweep.py"),
         settings=SWEEP_SETTINGS,
+    message:
+        "analyse the speed sweep -> {output}"
     log:
         "results/logs/analyse_sweep.log",
     benchmark:
@@ -174,6 +190,8 @@ rule plot_fig13_resonance_sweep:
         "results/figures/fig13_resonance_sweep.png",
     params:
         library=library_source("plot_fig13_resonance_sweep.py"),
+    message:
+        "figure 13, resonance speed sweep -> {output}"
     log:
         "results/logs/plot_fig13_resonance_sweep.log",
     benchmark:

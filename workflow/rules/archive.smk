@@ -47,6 +47,8 @@ if not use_archive():
             run_cases=ARCHIVE_RUN_CASES,
             cases=ARCHIVE_CASES,
             channel=config["analysis"]["channel"],
+        message:
+            "archive of the datasets behind the figures and the report -> results/archive/"
         log:
             "results/logs/build_archive.log",
         benchmark:

@@ -11,6 +11,8 @@ rule compute_contact_geometry:
     params:
         library=library_source("compute_contact_geometry.py"),
         settings=config["contact_geometry"],
+    message:
+        "wheel/rail contact geometry -> {output}"
     log:
         "results/logs/compute_contact_geometry.log",
     benchmark:
@@ -28,6 +30,8 @@ rule plot_contact_geometry:
         "results/figures/contact_geometry.png",
     params:
         library=library_source("plot_contact_geometry.py"),
+    message:
+        "contact geometry figure -> {output}"
     log:
         "results/logs/plot_contact_geometry.log",
     benchmark:

@@ -12,6 +12,8 @@ rule simulate_coupled:
         library=library_source("simulate_coupled.py"),
         case=case_config,
         settings=config["dynamics"],
+    message:
+        "simulate case {wildcards.case}, {wildcards.model} wheelsets (progress: tail -f {log})"
     log:
         "results/logs/simulate_coupled/{case}/{model}.log",
     benchmark:

@@ -18,6 +18,8 @@ rule calibrate_wheelset:
             "refinement": config["fem"]["wheelset"]["refinement"],
             "attachments": config["fem"]["wheelset"]["attachments"],
         },
+    message:
+        "calibrate the wheelset to the target first bending frequency -> {output.wheelset}"
     log:
         "results/logs/calibrate_wheelset.log",
     benchmark:
@@ -34,6 +36,8 @@ rule compute_wheelset_modes:
     params:
         library=library_source("compute_wheelset_modes.py"),
         settings=config["fem"]["wheelset"],
+    message:
+        "FE modes of the free-free wheelset -> {output}"
     log:
         "results/logs/compute_wheelset_modes.log",
     benchmark:
@@ -55,6 +59,8 @@ rule compute_track_modes:
     params:
         library=library_source("compute_track_modes.py"),
         settings=config["fem"]["track"],
+    message:
+        "FE modes of the track carrying a bogie -> {output}"
     log:
         "results/logs/compute_track_modes.log",
     benchmark:
@@ -70,6 +76,8 @@ rule plot_fig03_wheelset_bending:
         "results/figures/fig03_wheelset_bending.png",
     params:
         library=library_source("plot_fig03_wheelset_bending.py"),
+    message:
+        "figure 3, wheelset bending modes -> {output}"
     log:
         "results/logs/plot_fig03_wheelset_bending.log",
     benchmark:
@@ -85,6 +93,8 @@ rule plot_fig12_track_modes:
         "results/figures/fig12_track_modes.png",
     params:
         library=library_source("plot_fig12_track_modes.py"),
+    message:
+        "figure 12, track-with-bogie modes -> {output}"
     log:
         "results/logs/plot_fig12_track_modes.log",
     benchmark:

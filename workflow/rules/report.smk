@@ -34,6 +34,8 @@ rule build_report:
             "passing_periods": config["analysis"]["figures"]["passing_periods"],
         },
         config={key: value for key, value in config.items() if key != "use_archive"},
+    message:
+        "reproduction report -> {output.markdown}, {output.html}"
     log:
         "results/logs/build_report.log",
     benchmark:

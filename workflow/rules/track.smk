@@ -9,6 +9,8 @@ rule compute_track_receptance:
     params:
         library=library_source("compute_track_receptance.py"),
         settings=config["track"]["receptance"],
+    message:
+        "track point receptance -> {output}"
     log:
         "results/logs/compute_track_receptance.log",
     benchmark:
@@ -24,6 +26,8 @@ rule plot_track_receptance:
         "results/figures/track_receptance.png",
     params:
         library=library_source("plot_track_receptance.py"),
+    message:
+        "track receptance figure -> {output}"
     log:
         "results/logs/plot_track_receptance.log",
     benchmark:

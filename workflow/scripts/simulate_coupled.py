@@ -1,6 +1,13 @@
-"""Rule simulate_coupled: one coupled vehicle/track run (case, model) to NetCDF."""
+"""Rule simulate_coupled: one coupled vehicle/track run (case, model) to NetCDF.
 
+The run's progress bar (tqdm, in simulated time) goes to the rule's log, a line every few
+seconds, not to the console: ``tail -f results/logs/simulate_coupled/<case>/<model>.log`` follows
+a long run while Snakemake's console keeps one entry per job.
+"""
+
+import contextlib
 import logging
+import re
 import time
 
 import xarray as xr
@@ -13,6 +20,43 @@ from parameters import load_parameter_set
 from pipeline.io import write_netcdf
 from pipeline.provenance import add_provenance
 from pipeline.rule import rule_errors_logged
+
+
+class ProgressLines:
+    """File for a tqdm bar that writes its updates to ``file`` as whole lines, at most one per
+    ``interval`` seconds of wall time, and always the bar's last state when it closes.
+
+    tqdm redraws its bar in place (a carriage return before each update): in a log file that
+    makes one endless line. Here each redraw replaces a pending line, written out when
+    ``interval`` has passed since the last one and at the bar's closing newline.
+    """
+
+    def __init__(self, file, interval=5.0, clock=time.monotonic):
+        self.file = file
+        self.interval = interval
+        self.clock = clock
+        self.pending = ""
+        self.written = None  # clock time of the last line written
+
+    def write(self, text):
+        for part in re.split(r"(\n)|\r", text):  # the captured newline closes a line
+            if part == "\n":
+                self._emit()
+            elif part:
+                self.pending = part.rstrip()
+                if self.written is None or self.clock() - self.written >= self.interval:
+                    self._emit()
+        return len(text)
+
+    def _emit(self):
+        if self.pending:
+            self.file.write(self.pending + "\n")
+            self.file.flush()
+            self.written = self.clock()
+        self.pending = ""
+
+    def flush(self):
+        self.file.flush()
 
 
 def main(inputs, output, case_name, case, settings, model, log_path, progress=False):
@@ -58,7 +102,9 @@ def main(inputs, output, case_name, case, settings, model, log_path, progress=Fa
         time.perf_counter() - start,
     )
     start = time.perf_counter()
-    ds = run(built, settings, progress=progress)
+    # the bar (tqdm writes to stderr) as lines of the log, next to the logging records
+    with open(log_path, "a") as log_file, contextlib.redirect_stderr(ProgressLines(log_file)):
+        ds = run(built, settings, progress=progress)
     wall = time.perf_counter() - start
     simulated = built.lead_in + built.duration
     log.info("integrated %.2f s in %.1f s wall (%.1f s per simulated s)", simulated, wall, wall / simulated)
