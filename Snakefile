@@ -10,6 +10,11 @@ from parameters.config import check_finite
 configfile: "workflow/config/config.yaml"
 
 
+# Snakemake's own report (snakemake --report results/snakemake_report.html): this description,
+# then every figure with its caption (workflow/report/), the rule, code and runtime that made it.
+report: "workflow/report/workflow.rst"
+
+
 validate(config, "workflow/schemas/config.schema.yaml")
 check_finite(config, "config (workflow/config/config.yaml and --config/--configfile overrides)")
 

@@ -62,7 +62,12 @@ rule plot_fig07_vertical_force:
     input:
         "results/analysis/harmonic.nc",
     output:
-        "results/figures/fig07_vertical_force.png",
+        report(
+            "results/figures/fig07_vertical_force.png",
+            caption="../report/fig07_vertical_force.rst",
+            category="Study figures",
+            subcategory="harmonic irregularity",
+        ),
     params:
         library=library_source("plot_fig07_vertical_force.py"),
         cases=FIGURE_CASES,
@@ -81,7 +86,12 @@ rule plot_fig08_force_psd:
     input:
         "results/analysis/harmonic.nc",
     output:
-        "results/figures/fig08_force_psd.png",
+        report(
+            "results/figures/fig08_force_psd.png",
+            caption="../report/fig08_force_psd.rst",
+            category="Study figures",
+            subcategory="harmonic irregularity",
+        ),
     params:
         library=library_source("plot_fig08_force_psd.py"),
         cases=FIGURE_CASES,
@@ -101,7 +111,12 @@ rule plot_fig09_contact_position:
         rigid=stage_input(expand("results/dynamics/{case}/rigid.nc", case=FIGURE_CASES)),
         elastic=stage_input(expand("results/dynamics/{case}/elastic.nc", case=FIGURE_CASES)),
     output:
-        "results/figures/fig09_contact_position.png",
+        report(
+            "results/figures/fig09_contact_position.png",
+            caption="../report/fig09_contact_position.rst",
+            category="Study figures",
+            subcategory="harmonic irregularity",
+        ),
     params:
         library=library_source("plot_fig09_contact_position.py"),
         cases=FIGURE_CASES,
@@ -122,7 +137,12 @@ rule plot_fig10_lateral_creepage:
         rigid=stage_input(f"results/dynamics/{CREEPAGE_CASE}/rigid.nc"),
         elastic=stage_input(f"results/dynamics/{CREEPAGE_CASE}/elastic.nc"),
     output:
-        "results/figures/fig10_lateral_creepage.png",
+        report(
+            "results/figures/fig10_lateral_creepage.png",
+            caption="../report/fig10_lateral_creepage.rst",
+            category="Study figures",
+            subcategory="harmonic irregularity",
+        ),
     params:
         library=library_source("plot_fig10_lateral_creepage.py"),
         case=CREEPAGE_CASE,
@@ -142,7 +162,12 @@ rule plot_fig11_white_noise_spectra:
     input:
         "results/analysis/white_noise.nc",
     output:
-        "results/figures/fig11_white_noise_spectra.png",
+        report(
+            "results/figures/fig11_white_noise_spectra.png",
+            caption="../report/fig11_white_noise_spectra.rst",
+            category="Study figures",
+            subcategory="white noise",
+        ),
     params:
         library=library_source("plot_fig11_white_noise_spectra.py"),
         max_frequency=config["analysis"]["figures"]["max_frequency"],
@@ -187,7 +212,11 @@ rule plot_fig13_resonance_sweep:
     input:
         "results/analysis/sweep.nc",
     output:
-        "results/figures/fig13_resonance_sweep.png",
+        report(
+            "results/figures/fig13_resonance_sweep.png",
+            caption="../report/fig13_resonance_sweep.rst",
+            category="Sweep",
+        ),
     params:
         library=library_source("plot_fig13_resonance_sweep.py"),
     message:

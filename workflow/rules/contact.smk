@@ -27,7 +27,11 @@ rule plot_contact_geometry:
         wheel=config["profiles"]["wheel"],
         rail=config["profiles"]["rail"],
     output:
-        "results/figures/contact_geometry.png",
+        report(
+            "results/figures/contact_geometry.png",
+            caption="../report/contact_geometry.rst",
+            category="Contact",
+        ),
     params:
         library=library_source("plot_contact_geometry.py"),
     message:

@@ -73,7 +73,12 @@ rule plot_fig03_wheelset_bending:
     input:
         stage_input("results/fem/wheelset_modes.nc"),
     output:
-        "results/figures/fig03_wheelset_bending.png",
+        report(
+            "results/figures/fig03_wheelset_bending.png",
+            caption="../report/fig03_wheelset_bending.rst",
+            category="FE",
+            subcategory="wheelset",
+        ),
     params:
         library=library_source("plot_fig03_wheelset_bending.py"),
     message:
@@ -90,7 +95,12 @@ rule plot_fig12_track_modes:
     input:
         stage_input("results/fem/track_modes.nc"),
     output:
-        "results/figures/fig12_track_modes.png",
+        report(
+            "results/figures/fig12_track_modes.png",
+            caption="../report/fig12_track_modes.rst",
+            category="FE",
+            subcategory="track with bogie",
+        ),
     params:
         library=library_source("plot_fig12_track_modes.py"),
     message:

@@ -23,7 +23,11 @@ rule plot_track_receptance:
     input:
         stage_input("results/track/receptance.nc"),
     output:
-        "results/figures/track_receptance.png",
+        report(
+            "results/figures/track_receptance.png",
+            caption="../report/track_receptance.rst",
+            category="Track",
+        ),
     params:
         library=library_source("plot_track_receptance.py"),
     message:
