@@ -56,6 +56,7 @@ rule all:
         "results/figures/fig13_resonance_sweep.png",
         "results/report.md",
         "results/report.html",
+        "results/README.md",
     default_target: True
     message:
         "every output of the reproduction is up to date"

@@ -199,3 +199,19 @@ def sweep_inputs(wildcards):
 
 if use_archive():
     warn_if_archive_source_differs()
+
+
+def result_datasets(wildcards):
+    """Datasets that describe_results lists in results/README.md, namely the FE, contact and track
+    datasets, every coupled run (with use_archive the archived copies, of the runs archived) and
+    the analysis datasets."""
+    runs = expand("results/dynamics/{case}/{model}.nc", case=[*config["cases"], *sweep_cases()], model=["rigid", "elastic"])
+    if use_archive():
+        runs = [run for run in runs if f"{ARCHIVE}/{run.removeprefix('results/')}" in archive_manifest()]
+    return {
+        "stages": stage_input(
+            ["results/fem/wheelset_modes.nc", "results/fem/track_modes.nc", "results/contact/geometry.nc", "results/track/receptance.nc"]
+        ),
+        "runs": stage_input(runs),
+        "analysis": ["results/analysis/harmonic.nc", "results/analysis/white_noise.nc", "results/analysis/sweep.nc"],
+    }

@@ -1,5 +1,6 @@
 # Reproduction report: the study's quantitative statements against this pipeline, the figures and
-# the parameter sets (results/report.md and results/report.html).
+# the parameter sets (results/report.md and results/report.html); results/README.md, the datasets
+# of the results tree with their variables and the rules that made them.
 
 REPORT_CASES = analysis_cases(config["analysis"]["harmonic"]["cases"], "analysis.harmonic.cases")
 REPORT_FIGURES = [
@@ -42,3 +43,26 @@ rule build_report:
         "results/benchmarks/build_report.tsv"
     script:
         "../scripts/build_report.py"
+
+
+DESCRIBED_FIGURES = [*REPORT_FIGURES, "fig13_resonance_sweep"]
+"""Figures results/README.md lists, each drawn by rule plot_<name> with its data beside it."""
+
+
+rule describe_results:
+    input:
+        unpack(result_datasets),
+        figures=expand("results/figures/{name}.png", name=DESCRIBED_FIGURES),
+    output:
+        "results/README.md",
+    params:
+        library=library_source("describe_results.py"),
+        figure_rules=expand("plot_{name}", name=DESCRIBED_FIGURES),  # in the order of input.figures
+    message:
+        "description of the datasets -> {output}"
+    log:
+        "results/logs/describe_results.log",
+    benchmark:
+        "results/benchmarks/describe_results.tsv"
+    script:
+        "../scripts/describe_results.py"
