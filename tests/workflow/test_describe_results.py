@@ -27,7 +27,7 @@ def tree(tmp_path):
     results = tmp_path / "results"
     stage = write(results / "fem" / "modes.nc", {"frequency": ("Hz", 3)}, "compute_modes", title="FE modes")
     runs = [
-        write(results / "dynamics" / "a" / "rigid.nc", {"force": ("N", 4), "creepage": ("1", 4)}, "simulate", "archive"),
+        write(results / "dynamics/a/rigid.nc", {"force": ("N", 4), "creepage": ("1", 4)}, "simulate", "archive"),
         write(results / "dynamics" / "b" / "rigid.nc", {"force": ("N", 8)}, "simulate", "archive"),
         write(results / "dynamics" / "a" / "elastic.nc", {"force": ("N", 4), "q": ("kg1/2 m", 4)}, "simulate"),
     ]
@@ -60,7 +60,8 @@ def test_main_writes_the_page_and_a_missing_figure_data_file_is_named(tree, tmp_
     assert output.read_text().startswith("# Results\n")
     figure = next(iter(figures))
     figure.with_suffix(".nc").unlink()
-    with pytest.raises(ValueError, match=r"fig01\.nc: the data file of figure .*fig01\.png \(rule plot_fig01\) is missing"):
+    missing = r"fig01\.nc: the data file of figure .*fig01\.png \(rule plot_fig01\) is missing"
+    with pytest.raises(ValueError, match=missing):
         describe_results.main(stages, runs, analysis, figures, output, tmp_path / "describe.log")
 
 

@@ -57,3 +57,21 @@ def test_non_finite_config_value_stops_the_dry_run_with_its_key_path(tmp_path):
         "expected finite numbers, got dynamics.output_step = nan, dynamics.track_length = inf"
         in run.stdout + run.stderr
     )
+
+
+def test_config_failing_the_schema_stops_a_real_run_before_any_job(tmp_path):
+    # not a dry run: plain snakemake with the default profile (every core) and a bad --configfile
+    from tests.workflow.test_reruns import workflow_copy
+
+    root = workflow_copy(tmp_path / "workflow")
+    config = tmp_path / "bad.yaml"
+    text = (REPOSITORY / "workflow" / "config" / "config.yaml").read_text()
+    config.write_text(text.replace("n_lateral: 401", "n_lateral: -3"))
+    run = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--configfile", str(config)], cwd=root, capture_output=True, text=True
+    )
+    output = run.stdout + run.stderr
+    assert run.returncode != 0
+    assert "On instance['contact_geometry']['n_lateral']" in output and "-3 is less than the minimum of 11" in output
+    assert "Execute" not in output and "Job " not in output  # no job started
+    assert sorted(p.name for p in (root / "results").iterdir()) == ["archive"]  # nothing written
