@@ -1,7 +1,8 @@
 # Wheelset bending and wheel/rail contact: full reproduction pipeline.
 # Run from the repository root: `snakemake` (settings of workflow/profiles/default, e.g. every core;
 # `--cores N` overrides); figures and report from the committed archive only:
-# `snakemake --config use_archive=true`.
+# `snakemake --config use_archive=true`; the reduced reproduction (outputs in .test/results/):
+# `snakemake --profile .test`.
 from snakemake.utils import validate
 
 from parameters.config import check_finite
