@@ -1,12 +1,19 @@
 # Wheelset bending and wheel/rail contact: full reproduction pipeline.
-# Run from the repository root: `snakemake --cores 2`; figures and report from the committed
-# archive only: `snakemake --cores 2 --config use_archive=true`.
+# Run from the repository root: `snakemake` (settings of workflow/profiles/default, e.g. every core;
+# `--cores N` overrides); figures and report from the committed archive only:
+# `snakemake --config use_archive=true`; the reduced reproduction (outputs in .test/results/):
+# `snakemake --profile .test`.
 from snakemake.utils import validate
 
 from parameters.config import check_finite
 
 
 configfile: "workflow/config/config.yaml"
+
+
+# Snakemake's own report (snakemake --report results/snakemake_report.html): this description,
+# then every figure with its caption (workflow/report/), the rule, code and runtime that made it.
+report: "workflow/report/workflow.rst"
 
 
 validate(config, "workflow/schemas/config.schema.yaml")
@@ -57,4 +64,7 @@ rule all:
         *(["results/analysis/wheelset_sensitivity.nc"] if SENSITIVITY_CASES else []),
         "results/report.md",
         "results/report.html",
+        "results/README.md",
     default_target: True
+    message:
+        "every output of the reproduction is up to date"

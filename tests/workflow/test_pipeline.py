@@ -78,3 +78,21 @@ def test_sensitivity_refuses_a_case_whose_rigid_run_depends_on_the_wheelset(tmp_
     assert "config sensitivity.resonance_cases: case(s) ['harmonic_v999'] are not in sensitivity.cases" in (
         run.stdout + run.stderr
     )
+
+
+def test_config_failing_the_schema_stops_a_real_run_before_any_job(tmp_path):
+    # not a dry run: plain snakemake with the default profile (every core) and a bad --configfile
+    from tests.workflow.test_reruns import workflow_copy
+
+    root = workflow_copy(tmp_path / "workflow")
+    config = tmp_path / "bad.yaml"
+    text = (REPOSITORY / "workflow" / "config" / "config.yaml").read_text()
+    config.write_text(text.replace("n_lateral: 401", "n_lateral: -3"))
+    run = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--configfile", str(config)], cwd=root, capture_output=True, text=True
+    )
+    output = run.stdout + run.stderr
+    assert run.returncode != 0
+    assert "On instance['contact_geometry']['n_lateral']" in output and "-3 is less than the minimum of 11" in output
+    assert "Execute" not in output and "Job " not in output  # no job started
+    assert sorted(p.name for p in (root / "results").iterdir()) == ["archive"]  # nothing written

@@ -24,7 +24,8 @@ COMPUTE = re.compile(r"^(compute_\w+|simulate_\w+)$")
 
 
 def workflow_copy(destination):
-    """Copy the repository's tracked and untracked-but-not-ignored files to ``destination``."""
+    """Copy the repository's tracked and untracked-but-not-ignored files to ``destination`` (symbolic
+    links as links)."""
     listed = subprocess.run(
         ["git", "ls-files", "--cached", "--others", "--exclude-standard", "-z"],
         cwd=REPOSITORY,
@@ -34,7 +35,10 @@ def workflow_copy(destination):
     ).stdout
     for name in filter(None, listed.split("\0")):
         source = REPOSITORY / name
-        if source.is_file():
+        if source.is_symlink():  # profiles -> workflow/profiles and the links of .test/, kept as links
+            (destination / name).parent.mkdir(parents=True, exist_ok=True)
+            (destination / name).symlink_to(source.readlink())
+        elif source.is_file():
             (destination / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(source, destination / name)
     return destination
@@ -116,7 +120,12 @@ def test_mtime_trigger_alone_ignores_a_params_change(touched, tmp_path):
 )
 def test_slurm_profile_dry_run(tmp_path):
     root = workflow_copy(tmp_path)
+    # a rule's message: takes the place of Snakemake's job block, which lists the resources: drop
+    # the messages in the copy to read them
+    for rules in (root / "workflow" / "rules").glob("*.smk"):
+        rules.write_text(re.sub(r"\n +message:\n +\"[^\n]*\"", "", rules.read_text()))
     run = snakemake(root, "-n", "--profile", "workflow/profiles/slurm")
+    assert "workflow specific profile profiles/default" in run.stderr  # both profiles apply
     assert run.returncode == 0, run.stdout + run.stderr
     blocks = run.stdout.split("\nrule ")
     profile = yaml.safe_load((root / "workflow/profiles/slurm/config.yaml").read_text())

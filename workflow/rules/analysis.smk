@@ -44,6 +44,8 @@ rule analyse_harmonic:
     params:
         library=library_source("analyse_harmonic.py"),
         settings=analysis_settings("harmonic"),
+    message:
+        "analyse the harmonic runs -> {output}"
     log:
         "results/logs/analyse_harmonic.log",
     benchmark:
@@ -62,6 +64,8 @@ rule analyse_white_noise:
     params:
         library=library_source("analyse_white_noise.py"),
         settings=analysis_settings("white_noise"),
+    message:
+        "analyse the white-noise runs -> {output}"
     log:
         "results/logs/analyse_white_noise.log",
     benchmark:
@@ -80,6 +84,8 @@ if DECOMPOSITION:
         params:
             library=library_source("analyse_decomposition.py"),
             settings={**config["analysis"]["decomposition"], "channel": config["analysis"]["channel"]},
+        message:
+            "split DIFF into operating point, bending dynamics and floor -> {output}"
         log:
             "results/logs/analyse_decomposition.log",
         benchmark:
@@ -115,6 +121,8 @@ if VARIANTS:
         params:
             library=library_source("analyse_variants.py"),
             settings={**config["analysis"]["variants"], "channel": config["analysis"]["channel"]},
+        message:
+            "analyse the model variants -> {output}"
         log:
             "results/logs/analyse_variants.log",
         benchmark:
@@ -127,11 +135,18 @@ rule plot_fig07_vertical_force:
     input:
         "results/analysis/harmonic.nc",
     output:
-        "results/figures/fig07_vertical_force.png",
+        report(
+            "results/figures/fig07_vertical_force.png",
+            caption="../report/fig07_vertical_force.rst",
+            category="Study figures",
+            subcategory="harmonic irregularity",
+        ),
     params:
         library=library_source("plot_fig07_vertical_force.py"),
         cases=FIGURE_CASES,
         passing_periods=config["analysis"]["figures"]["passing_periods"],
+    message:
+        "figure 7, vertical wheel/rail force -> {output}"
     log:
         "results/logs/plot_fig07_vertical_force.log",
     benchmark:
@@ -144,11 +159,18 @@ rule plot_fig08_force_psd:
     input:
         "results/analysis/harmonic.nc",
     output:
-        "results/figures/fig08_force_psd.png",
+        report(
+            "results/figures/fig08_force_psd.png",
+            caption="../report/fig08_force_psd.rst",
+            category="Study figures",
+            subcategory="harmonic irregularity",
+        ),
     params:
         library=library_source("plot_fig08_force_psd.py"),
         cases=FIGURE_CASES,
         max_frequency=config["analysis"]["figures"]["max_frequency"],
+    message:
+        "figure 8, PSD of the vertical force -> {output}"
     log:
         "results/logs/plot_fig08_force_psd.log",
     benchmark:
@@ -162,12 +184,19 @@ rule plot_fig09_contact_position:
         rigid=stage_input(expand("results/dynamics/{case}/rigid.nc", case=FIGURE_CASES)),
         elastic=stage_input(expand("results/dynamics/{case}/elastic.nc", case=FIGURE_CASES)),
     output:
-        "results/figures/fig09_contact_position.png",
+        report(
+            "results/figures/fig09_contact_position.png",
+            caption="../report/fig09_contact_position.rst",
+            category="Study figures",
+            subcategory="harmonic irregularity",
+        ),
     params:
         library=library_source("plot_fig09_contact_position.py"),
         cases=FIGURE_CASES,
         wheelset=config["analysis"]["channel"]["wheelset"],
         passing_periods=config["analysis"]["figures"]["passing_periods"],
+    message:
+        "figure 9, contact position -> {output}"
     log:
         "results/logs/plot_fig09_contact_position.log",
     benchmark:
@@ -181,12 +210,19 @@ rule plot_fig10_lateral_creepage:
         rigid=stage_input(f"results/dynamics/{CREEPAGE_CASE}/rigid.nc"),
         elastic=stage_input(f"results/dynamics/{CREEPAGE_CASE}/elastic.nc"),
     output:
-        "results/figures/fig10_lateral_creepage.png",
+        report(
+            "results/figures/fig10_lateral_creepage.png",
+            caption="../report/fig10_lateral_creepage.rst",
+            category="Study figures",
+            subcategory="harmonic irregularity",
+        ),
     params:
         library=library_source("plot_fig10_lateral_creepage.py"),
         case=CREEPAGE_CASE,
         wheelset=config["analysis"]["channel"]["wheelset"],
         passing_periods=config["analysis"]["figures"]["passing_periods"],
+    message:
+        "figure 10, lateral creepage -> {output}"
     log:
         "results/logs/plot_fig10_lateral_creepage.log",
     benchmark:
@@ -199,10 +235,17 @@ rule plot_fig11_white_noise_spectra:
     input:
         "results/analysis/white_noise.nc",
     output:
-        "results/figures/fig11_white_noise_spectra.png",
+        report(
+            "results/figures/fig11_white_noise_spectra.png",
+            caption="../report/fig11_white_noise_spectra.rst",
+            category="Study figures",
+            subcategory="white noise",
+        ),
     params:
         library=library_source("plot_fig11_white_noise_spectra.py"),
         max_frequency=config["analysis"]["figures"]["max_frequency"],
+    message:
+        "figure 11, white-noise force spectra -> {output}"
     log:
         "results/logs/plot_fig11_white_noise_spectra.log",
     benchmark:
@@ -228,6 +271,8 @@ rule analyse_sweep:
     params:
         library=library_source("analyse_sweep.py"),
         settings=SWEEP_SETTINGS,
+    message:
+        "analyse the speed sweep -> {output}"
     log:
         "results/logs/analyse_sweep.log",
     benchmark:
@@ -240,9 +285,15 @@ rule plot_fig13_resonance_sweep:
     input:
         "results/analysis/sweep.nc",
     output:
-        "results/figures/fig13_resonance_sweep.png",
+        report(
+            "results/figures/fig13_resonance_sweep.png",
+            caption="../report/fig13_resonance_sweep.rst",
+            category="Sweep",
+        ),
     params:
         library=library_source("plot_fig13_resonance_sweep.py"),
+    message:
+        "figure 13, resonance speed sweep -> {output}"
     log:
         "results/logs/plot_fig13_resonance_sweep.log",
     benchmark:

@@ -63,6 +63,8 @@ if not use_archive():
 
             cases=ARCHIVE_CASES,
             channel=config["analysis"]["channel"],
+        message:
+            "archive of the datasets behind the figures and the report -> results/archive/"
         log:
             "results/logs/build_archive.log",
         benchmark:

@@ -11,6 +11,8 @@ rule compute_contact_geometry:
     params:
         library=library_source("compute_contact_geometry.py"),
         settings=config["contact_geometry"],
+    message:
+        "wheel/rail contact geometry -> {output}"
     log:
         "results/logs/compute_contact_geometry.log",
     benchmark:
@@ -25,9 +27,15 @@ rule plot_contact_geometry:
         wheel=config["profiles"]["wheel"],
         rail=config["profiles"]["rail"],
     output:
-        "results/figures/contact_geometry.png",
+        report(
+            "results/figures/contact_geometry.png",
+            caption="../report/contact_geometry.rst",
+            category="Contact",
+        ),
     params:
         library=library_source("plot_contact_geometry.py"),
+    message:
+        "contact geometry figure -> {output}"
     log:
         "results/logs/plot_contact_geometry.log",
     benchmark:

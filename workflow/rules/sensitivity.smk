@@ -18,6 +18,8 @@ if SENSITIVITY_CASES:
         params:
             library=library_source("compute_wheelset_modes.py"),
             settings=config["fem"]["wheelset"],
+        message:
+            "free-free modes of the sensitivity's wheelset set -> {output}"
         log:
             "results/logs/compute_sensitivity_wheelset_modes.log",
         benchmark:
@@ -37,6 +39,8 @@ if SENSITIVITY_CASES:
             library=library_source("simulate_coupled.py"),
             case=case_config,
             settings=config["dynamics"],
+        message:
+            "simulate case {wildcards.case} with the sensitivity's elastic wheelset (progress: tail -f {log})"
         log:
             "results/logs/simulate_sensitivity/{case}/{model}.log",
         benchmark:
@@ -55,6 +59,8 @@ if SENSITIVITY_CASES:
         params:
             library=library_source("analyse_harmonic.py"),
             settings={**analysis_settings("harmonic"), "cases": SENSITIVITY_CASES},
+        message:
+            "analyse the wheelset sensitivity -> {output}"
         log:
             "results/logs/analyse_sensitivity.log",
         benchmark:

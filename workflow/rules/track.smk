@@ -9,6 +9,8 @@ rule compute_track_receptance:
     params:
         library=library_source("compute_track_receptance.py"),
         settings=config["track"]["receptance"],
+    message:
+        "track point receptance -> {output}"
     log:
         "results/logs/compute_track_receptance.log",
     benchmark:
@@ -21,9 +23,15 @@ rule plot_track_receptance:
     input:
         stage_input("results/track/receptance.nc"),
     output:
-        "results/figures/track_receptance.png",
+        report(
+            "results/figures/track_receptance.png",
+            caption="../report/track_receptance.rst",
+            category="Track",
+        ),
     params:
         library=library_source("plot_track_receptance.py"),
+    message:
+        "track receptance figure -> {output}"
     log:
         "results/logs/plot_track_receptance.log",
     benchmark:
