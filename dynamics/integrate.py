@@ -18,6 +18,13 @@ is second-order accurate, free of numerical damping on an undamped oscillator (s
 exactly 1) and stable for ``omega dt <= 2``; the velocity is the two-step Adams-Bashforth
 integral of the acceleration.
 
+First-order states ``w' = g(t, u, v, w)`` (e.g. the deflection of a spring in series with a
+damper) ride along as the last ``first_order`` entries of ``v``, with ``g`` returned in the
+matching entries of the acceleration: the velocity update steps them with the same two-step
+Adams-Bashforth rule, ``w_{n+1} = w_n + dt ((1 + phi) g_n - phi g_{n-1})``, and their ``u``
+entries are held. For ``w' = -w / tau`` that rule is stable for ``dt < tau`` (``phi = 1/2``:
+the real-axis interval of AB2), a bound the caller checks against its own relaxation times.
+
 The module knows nothing about railways: it integrates any first-order-in-time pair
 ``(u, v)`` of equal-length float arrays.
 
@@ -36,12 +43,14 @@ from tqdm import tqdm
 
 
 @numba.njit(cache=True)
-def _zhai_update(u, v, a, a_prev, dt, psi, phi):
-    """One displacement and velocity update of Zhai's method, in place (module docstring)."""
+def _zhai_update(u, v, a, a_prev, dt, psi, phi, n_second):
+    """One displacement and velocity update of Zhai's method, in place (module docstring); the
+    entries from ``n_second`` on are first-order states (velocity update only)."""
     ca, cp = (0.5 + psi) * dt * dt, psi * dt * dt
     va, vp = (1.0 + phi) * dt, phi * dt
-    for i in range(u.size):
+    for i in range(n_second):
         u[i] += v[i] * dt + ca * a[i] - cp * a_prev[i]
+    for i in range(u.size):
         v[i] += va * a[i] - vp * a_prev[i]
 
 
@@ -274,6 +283,8 @@ class ZhaiIntegrator:
         Fixed time step.
     psi, phi : float [1]
         Zhai's parameters (default 1/2, 1/2).
+    first_order : int
+        Number of trailing entries that are first-order states (module docstring).
 
     Attributes
     ----------
@@ -284,7 +295,7 @@ class ZhaiIntegrator:
         Displacement, velocity, acceleration at ``t`` and acceleration one step earlier.
     """
 
-    def __init__(self, acceleration, t0, u0, v0, dt, psi=0.5, phi=0.5):
+    def __init__(self, acceleration, t0, u0, v0, dt, psi=0.5, phi=0.5, first_order=0):
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"time step dt must be a positive number [s], got {dt}")
         for name, value in (("psi", psi), ("phi", phi)):
@@ -294,6 +305,9 @@ class ZhaiIntegrator:
         self.v = np.array(v0, dtype=float).ravel()
         if self.u.shape != self.v.shape:
             raise ValueError(f"u0 and v0 must have the same length, got {self.u.size} and {self.v.size}")
+        if int(first_order) != first_order or not 0 <= first_order <= self.u.size:
+            raise ValueError(f"first_order must be an integer from 0 to {self.u.size}, got {first_order!r}")
+        self.n_second = self.u.size - int(first_order)
         self.fun = acceleration
         self.t0 = float(t0)
         self.t = self.t0
@@ -314,7 +328,7 @@ class ZhaiIntegrator:
     def step(self):
         """Advance the state by one time step ``dt`` in place."""
         psi, phi = (0.0, 0.0) if self.n == 0 else (self.psi, self.phi)
-        _zhai_update(self.u, self.v, self.a, self.a_prev, self.dt, psi, phi)
+        _zhai_update(self.u, self.v, self.a, self.a_prev, self.dt, psi, phi, self.n_second)
         a, a_prev = self.a, self.a_prev
         # a_{n+1} overwrites the buffer of a_{n-1}, which is no longer needed
         self.n += 1
@@ -415,6 +429,7 @@ def integrate(
     check_every=100,
     omega_max=None,
     progress=False,
+    first_order=0,
 ):
     """Integrate ``u'' = acceleration(t, u, u')`` over ``t_span`` with Zhai's method.
 
@@ -453,6 +468,8 @@ def integrate(
         :func:`check_time_step` before the run.
     progress : bool
         Show a tqdm progress bar in simulated time (rate in simulated seconds per second).
+    first_order : int
+        Number of trailing entries of ``v`` that are first-order states (module docstring).
 
     Returns
     -------
@@ -486,7 +503,7 @@ def integrate(
         raise ValueError(f"max_displacement must be positive, got {max_displacement}")
     if omega_max is not None:
         check_time_step(dt, omega_max, psi, phi)
-    solver = ZhaiIntegrator(acceleration, t0, u0, v0, dt, psi, phi)
+    solver = ZhaiIntegrator(acceleration, t0, u0, v0, dt, psi, phi, first_order)
     if dof_names is not None and len(dof_names) != solver.u.size:
         raise ValueError(f"dof_names has {len(dof_names)} names for {solver.u.size} degrees of freedom")
 

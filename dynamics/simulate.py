@@ -27,7 +27,7 @@ from dynamics.excitation import SampledIrregularity, excitation_from_config
 from dynamics.integrate import check_time_step, integrate
 from dynamics.system import SIDE_SIGN, CoupledSystem, RailGeometry
 from dynamics.track import Track, n_sleepers_for_length, required_length
-from dynamics.vehicle import N_WHEELSETS, Vehicle
+from dynamics.vehicle import GYROSCOPIC_OPTIONS, N_WHEELSETS, Vehicle
 from dynamics.wheelset import ElasticWheelset, RigidWheelset
 
 KMH = 1.0 / 3.6  # m s-1 per km/h
@@ -272,6 +272,14 @@ def build(
     """Coupled system, initial state and run parameters of one case, a :class:`BuiltCase`."""
     if model not in ("rigid", "elastic"):
         raise CaseError(f"case '{case_name}': model must be 'rigid' or 'elastic', got {model!r}")
+    gyroscopic = settings.get("gyroscopic", "rigid")
+    if gyroscopic not in GYROSCOPIC_OPTIONS:
+        raise CaseError(f"dynamics.gyroscopic: expected one of {list(GYROSCOPIC_OPTIONS)}, got {gyroscopic!r}")
+    if gyroscopic == "rigid_and_elastic":
+        raise CaseError(
+            "dynamics.gyroscopic: 'rigid_and_elastic' (gyroscopic matrix of the elastic bending modes) is not "
+            "implemented in this model; use 'rigid' (rigid-body roll/yaw coupling of the wheelsets) or 'none'"
+        )
     vehicle_values, mass_record = wheelset_rigid_body(case_name, case, settings, vehicle_values, wheelset_modes)
     speed = case_speed(case_name, case)
     duration = _positive(case_name, "duration", case.get("duration"))
@@ -357,7 +365,15 @@ def build(
     geometry = RailGeometry(rail_y, rail_z, b0, r0, track_values["rail_centroid_below_head"])
     compliance = track.residual_vertical_compliance() if settings.get("residual_compliance", True) else None
     system = CoupledSystem(
-        vehicle, track, contact, excitation, geometry, speed=speed, start=start, compliance=compliance
+        vehicle,
+        track,
+        contact,
+        excitation,
+        geometry,
+        speed=speed,
+        start=start,
+        compliance=compliance,
+        gyroscopic=gyroscopic,
     )
     u0, v0, wheel_load = system.static_equilibrium()
 
@@ -381,6 +397,15 @@ def build(
             f"1 / gamma = {1.0 / gamma:.3g} s of Zhai's method (creep damping f22 / V = "
             f"{np.max(static.f22) / speed:.3g} N s/m on the rail head's {head_mass:.3g} kg "
             f"at {speed:.2f} m/s); set the case's time_step <= {1.0 / gamma:.3g} s"
+        )
+
+    # the yaw dampers' series-spring deflections relax at k_s / c under the same AB2 update
+    maxwell_bound = vehicle.maxwell_time_step_bound()
+    if dt >= maxwell_bound:
+        raise ValueError(
+            f"case '{case_name}': time step dt = {dt:g} s is above the yaw-damper stability bound "
+            f"c / k_s = {maxwell_bound:.3g} s of Zhai's method (Maxwell element relaxation); set the "
+            f"case's time_step < {maxwell_bound:.3g} s"
         )
 
     return BuiltCase(
@@ -414,7 +439,11 @@ def run(built, settings, *, progress=False):
         if t >= n_lead * dt - 0.5 * dt:
             records.append(_record(system, t, u, v))
 
-    names = system.vehicle.dof_names + [f"track.{i}" for i in range(system.track.n_dof)]
+    names = (
+        system.vehicle.dof_names
+        + [f"track.{i}" for i in range(system.track.n_dof)]
+        + [f"{e.name}.deflection" for e in system.vehicle.yaw_dampers]
+    )
     integrate(
         system.acceleration,
         built.u0,
@@ -428,6 +457,7 @@ def run(built, settings, *, progress=False):
         max_displacement=1.0,
         omega_max=built.omega_max,
         progress=progress,
+        first_order=system.n_first_order,
     )
     return _dataset(built, records, stride * dt)
 
@@ -456,6 +486,7 @@ def _record(system, t, u, v):
         wheel_yaw=c.wheel_rotation[:, 2],
         irregularity=c.irregularity_vertical,
         vehicle=uv.copy(),
+        yaw_damper_force=system.vehicle.maxwell_forces(v[system.maxwell_slice]),
     )
     return rec
 
@@ -518,6 +549,16 @@ def _dataset(built, records, output_step):
             q[:, cols],
             {"units": units_of[dof], "long_name": f"wheelset {dof} displacement (rigid-body DOF)"},
         )
+    if veh.n_maxwell:
+        coords["yaw_damper"] = ("yaw_damper", [e.name for e in veh.yaw_dampers], {"long_name": "yaw damper"})
+        data["yaw_damper_force"] = (
+            ("time", "yaw_damper"),
+            np.array([r["yaw_damper_force"] for r in records]),
+            {
+                "units": "N",
+                "long_name": "yaw damper force (Maxwell element), positive with the frame end ahead of the carbody end",
+            },
+        )
     if built.model == "elastic":
         ws = veh.wheelsets[0]
         modes = list(ws.dof_names[5:])
@@ -555,6 +596,8 @@ def _dataset(built, records, output_step):
         track_sleepers=built.track.n_sleepers,
         track_modes_per_field=built.track.n_modes,
         static_wheel_load=float(np.mean(built.wheel_load)),
+        gyroscopic=system.gyroscopic,
+        yaw_dampers=veh.n_maxwell,
     )
     for key, value in exc.items():
         if key != "type":

@@ -1,9 +1,13 @@
 """Coupled vehicle/track system: state layout, wheel/rail coupling and the acceleration function.
 
-State ``u = [vehicle DOFs | track DOFs]`` with diagonal mass: the vehicle of
+State ``u = [vehicle DOFs | track DOFs | Maxwell states]`` with diagonal mass: the vehicle of
 :mod:`dynamics.vehicle` (rigid or elastic wheelsets) and the track of :mod:`dynamics.track`.
-The acceleration ``a = M^-1 (f_gravity + f_contact - K u - C v)`` is what
-:func:`dynamics.integrate.integrate` steps.
+The acceleration ``a = M^-1 (f_gravity + f_contact - f_maxwell - K u - (C + G) v)`` is what
+:func:`dynamics.integrate.integrate` steps; ``G`` is the wheelsets' gyroscopic matrix at the
+spin rate ``V / r0`` (:meth:`Vehicle.gyroscopic_matrix`). The last ``n_first_order`` entries
+are first-order states, the series-spring deflections ``e`` of the yaw dampers: their value is
+held in ``v`` and their rate ``e_dot`` returned in place of an acceleration (``integrate(...,
+first_order=n_first_order)``); their ``u`` entries are unused.
 
 Frames. The vehicle frame has x forward, y to the left, z up; the track model works with y to
 the right and z down (Zhai's convention) and the contact library in one side frame per rail
@@ -227,18 +231,27 @@ class CoupledSystem:
     compliance : float [m N-1], optional
         Vertical compliance in series with each Hertz contact: the static compliance of the rail
         modes the track model leaves out (:meth:`Track.residual_vertical_compliance`).
+    gyroscopic : {"rigid", "none"}
+        Gyroscopic terms of the spinning wheelsets (:meth:`Vehicle.gyroscopic_matrix`).
     """
 
-    def __init__(self, vehicle, track, contact, excitation, geometry, *, speed, start, compliance=None):
+    def __init__(
+        self, vehicle, track, contact, excitation, geometry, *, speed, start, compliance=None, gyroscopic="rigid"
+    ):
         if not speed > 0:
             raise ValueError(f"speed: expected a positive value in m/s, got {speed}")
         self.vehicle, self.track, self.contact, self.excitation = vehicle, track, contact, excitation
         self.geometry, self.speed, self.compliance = geometry, float(speed), compliance
+        self.gyroscopic = gyroscopic
+        self.damping = vehicle.C + vehicle.gyroscopic_matrix(self.speed / geometry.nominal_radius, gyroscopic)
         self.n_vehicle = vehicle.n_dof
-        self.n_dof = vehicle.n_dof + track.n_dof
-        self.mass = np.concatenate([vehicle.mass, track.mass])
+        self.n_first_order = vehicle.n_maxwell
+        n_mechanical = vehicle.n_dof + track.n_dof
+        self.n_dof = n_mechanical + self.n_first_order
+        self.mass = np.concatenate([vehicle.mass, track.mass, np.ones(self.n_first_order)])
         self.vehicle_slice = slice(0, self.n_vehicle)
-        self.track_slice = slice(self.n_vehicle, self.n_dof)
+        self.track_slice = slice(self.n_vehicle, n_mechanical)
+        self.maxwell_slice = slice(n_mechanical, self.n_dof)
 
         g = geometry
         self.wheelset_of_wheel = np.repeat(np.arange(N_WHEELSETS), 2)
@@ -360,13 +373,18 @@ class CoupledSystem:
         return f_vehicle, f_track
 
     def acceleration(self, t, u, v):
-        """``M^-1 (f_gravity + f_contact - K u - C v)`` of the coupled system."""
+        """``M^-1 (f_gravity + f_contact - f_maxwell - K u - (C + G) v)`` of the coupled system,
+        and the rates of the Maxwell states (module docstring)."""
         veh = self.vehicle
         c = self.contact_state(t, u, v)
         f_vehicle, f_track = self.contact_forces(c)
         uv, vv = u[self.vehicle_slice], v[self.vehicle_slice]
         a = np.empty(self.n_dof)
-        a[self.vehicle_slice] = (veh.gravity + f_vehicle - veh.K @ uv - veh.C @ vv) / veh.mass
+        if self.n_first_order:
+            e = v[self.maxwell_slice]
+            f_vehicle = f_vehicle - veh.maxwell_G.T @ veh.maxwell_forces(e)
+            a[self.maxwell_slice] = veh.maxwell_rates(vv, e)
+        a[self.vehicle_slice] = (veh.gravity + f_vehicle - veh.K @ uv - self.damping @ vv) / veh.mass
         a_track = a[self.track_slice]
         np.subtract(f_track, self.track.internal_force(u[self.track_slice], v[self.track_slice]), out=a_track)
         a_track /= self.track.mass

@@ -12,8 +12,29 @@ No body has a longitudinal DOF (as in the study's model), so a pitch of the whol
 a mechanism: it stretches the longitudinal springs, whose real counterparts (traction rods, axle
 guidance) hold the bodies longitudinally anyway.
 
+Anti-yaw (yaw) dampers, one on each side of each bogie when the set has the keys of
+:data:`YAW_DAMPER_KEYS`, are Maxwell elements: a damper in series with its end stiffness
+``k_s`` (rubber bushes and the damper's own compliance), acting longitudinally between the frame
+and the carbody at ``y = +-half_yaw_damper_span`` and the height of the secondary springs. With
+``delta = G q`` the element's elongation and ``e`` the deflection of its series spring, the
+force is ``F = k_s e`` and the damper stroke rate ``delta_dot - e_dot`` is the one at which the
+damper's force-velocity law gives ``F``:
+
+    e_dot = delta_dot - v_d(k_s e),
+
+``v_d`` the inverse of the piecewise-linear law :func:`damper_force` (damping ``c`` up to the
+blow-off force, ``c_2`` beyond). ``e`` is a first-order state of the coupled model; the forces
+``-G.T F`` enter the bodies' equations. Its relaxation rate ``k_s / c`` bounds the time step of
+an explicit scheme (:meth:`Vehicle.maxwell_time_step_bound`).
+
 Positions: x forward from the carbody centre, y to the left, z up from the top of the rail.
 Wheelsets are numbered 1-4 from the front: wheelsets 1, 2 in the front bogie (frame 1).
+
+References
+----------
+Zhai (2009), chapter 2 (suspension forces; wheelset gyroscopic moments I_y Omega); yaw damper
+values of the generic passenger car of Math. Probl. Eng. 2019, Art. 7163732, Table 2 (series
+stiffness, damping, blow-off).
 """
 
 from dataclasses import dataclass
@@ -64,6 +85,18 @@ VEHICLE_KEYS = (
     "primary_spring_above_axle",
 )
 
+#: Keys of the yaw dampers (Maxwell elements); a set has all of them or none.
+YAW_DAMPER_KEYS = (
+    "yaw_damper_series_stiffness",
+    "yaw_damper_damping",
+    "yaw_damper_blowoff_force",
+    "yaw_damper_blowoff_damping",
+    "half_yaw_damper_span",
+)
+
+#: Gyroscopic models of the spinning wheelsets (:meth:`Vehicle.gyroscopic_matrix`).
+GYROSCOPIC_OPTIONS = ("none", "rigid", "rigid_and_elastic")
+
 
 def rigid_body_point_transform(offset):
     """``T`` (3 x 5) of a point at ``offset = (rx, ry, rz)`` [m] of a body with DOFs
@@ -76,6 +109,64 @@ def rigid_body_point_transform(offset):
             [0.0, 1.0, ry, -rx, 0.0],
         ]
     )
+
+
+def damper_force(velocity, damping, blowoff_force, blowoff_damping):
+    """Force [N] of a damper with a blow-off at stroke rate ``velocity`` [m s-1].
+
+    ``F = c v`` up to ``|F| = F_0`` (``|v| <= v_0 = F_0 / c``), ``F = sign(v) (F_0 + c_2 (|v| - v_0))``
+    beyond: ``damping`` c and ``blowoff_damping`` c_2 [N s m-1], ``blowoff_force`` F_0 [N].
+    """
+    v = np.asarray(velocity, dtype=float)
+    v0 = blowoff_force / damping
+    return np.where(np.abs(v) <= v0, damping * v, np.sign(v) * (blowoff_force + blowoff_damping * (np.abs(v) - v0)))
+
+
+def damper_velocity(force, damping, blowoff_force, blowoff_damping):
+    """Stroke rate [m s-1] at which :func:`damper_force` gives ``force`` [N] (its inverse)."""
+    F = np.asarray(force, dtype=float)
+    v0 = blowoff_force / damping
+    beyond = np.sign(F) * (v0 + (np.abs(F) - blowoff_force) / blowoff_damping)
+    return np.where(np.abs(F) <= blowoff_force, F / damping, beyond)
+
+
+def maxwell_complex_stiffness(omega, series_stiffness, damping):
+    """Complex stiffness ``k_s c i omega / (k_s + c i omega)`` [N m-1] of a linear Maxwell element
+    (spring ``k_s`` [N m-1] in series with a damper ``c`` [N s m-1]) at ``omega`` [rad s-1]."""
+    iw = 1j * np.asarray(omega, dtype=float)
+    return series_stiffness * damping * iw / (series_stiffness + damping * iw)
+
+
+@dataclass(frozen=True)
+class MaxwellDamper:
+    """Damper in series with its end stiffness between ``offset_a`` of body ``a`` and ``offset_b`` of ``b``.
+
+    Acts along the vehicle axis ``axis`` (0 longitudinal, 1 lateral, 2 vertical): series
+    stiffness [N m-1], damping, blow-off damping [N s m-1] and blow-off force [N] as in
+    :func:`damper_force`.
+    """
+
+    name: str
+    body_a: str
+    offset_a: tuple
+    body_b: str
+    offset_b: tuple
+    axis: int
+    series_stiffness: float
+    damping: float
+    blowoff_force: float
+    blowoff_damping: float
+
+
+def _check_yaw_damper_values(p):
+    present = [k for k in YAW_DAMPER_KEYS if k in p]
+    if present and len(present) < len(YAW_DAMPER_KEYS):
+        missing = [k for k in YAW_DAMPER_KEYS if k not in p]
+        raise KeyError(f"vehicle parameters: yaw dampers need all of {list(YAW_DAMPER_KEYS)}; missing {missing}")
+    for key in present:
+        if not (np.isfinite(p[key]) and p[key] > 0):
+            raise ValueError(f"vehicle parameters: '{key}' must be a positive number, got {p[key]!r}")
+    return bool(present)
 
 
 @dataclass(frozen=True)
@@ -210,6 +301,35 @@ class Vehicle:
                         ),
                     )
                 )
+        self.yaw_dampers = []
+        if _check_yaw_damper_values(p):
+            for frame in ("frame_1", "frame_2"):
+                x_fr, _ = self.position[frame]
+                for side, sign in (("left", 1.0), ("right", -1.0)):
+                    y = sign * p["half_yaw_damper_span"]
+                    self.yaw_dampers.append(
+                        MaxwellDamper(
+                            f"yaw_damper_{frame[-1]}_{side}",
+                            frame,
+                            (0.0, y, z_secondary - z_frame),
+                            "carbody",
+                            (x_fr, y, z_secondary - z_carbody),
+                            0,
+                            p["yaw_damper_series_stiffness"],
+                            p["yaw_damper_damping"],
+                            p["yaw_damper_blowoff_force"],
+                            p["yaw_damper_blowoff_damping"],
+                        )
+                    )
+        self.n_maxwell = len(self.yaw_dampers)
+        self.maxwell_G = np.array(
+            [
+                (self.point_transform(e.body_a, e.offset_a) - self.point_transform(e.body_b, e.offset_b))[e.axis]
+                for e in self.yaw_dampers
+            ]
+        ).reshape(self.n_maxwell, self.n_dof)
+        for name in ("series_stiffness", "damping", "blowoff_force", "blowoff_damping"):
+            setattr(self, f"maxwell_{name}", np.array([getattr(e, name) for e in self.yaw_dampers], dtype=float))
         self.K, self.C = self._assemble()
         self.gravity = np.zeros(self.n_dof)
         for name in self.position:
@@ -238,6 +358,56 @@ class Vehicle:
             K += G.T @ np.diag(e.stiffness) @ G
             C += G.T @ np.diag(e.damping) @ G
         return K, C
+
+    def maxwell_forces(self, deflection):
+        """Forces ``k_s e`` [N] of the Maxwell elements from their series-spring deflections [m]."""
+        return self.maxwell_series_stiffness * deflection
+
+    def maxwell_rates(self, velocity, deflection):
+        """``e_dot = G q_dot - v_d(k_s e)`` [m s-1] of the Maxwell elements (module docstring)."""
+        F = self.maxwell_forces(deflection)
+        stroke = damper_velocity(F, self.maxwell_damping, self.maxwell_blowoff_force, self.maxwell_blowoff_damping)
+        return self.maxwell_G @ velocity - stroke
+
+    def maxwell_time_step_bound(self):
+        """Largest stable step [s] of the Maxwell states under the two-step Adams-Bashforth update
+        of Zhai's velocities: ``dt < c / k_s`` with the lowest branch damping (``inf`` without)."""
+        if not self.n_maxwell:
+            return np.inf
+        c = np.minimum(self.maxwell_damping, self.maxwell_blowoff_damping)
+        return float(np.min(c / self.maxwell_series_stiffness))
+
+    def gyroscopic_matrix(self, spin_rate, model="rigid"):
+        """Gyroscopic matrix ``G`` (n_dof x n_dof) [N m s rad-1] of the wheelsets spinning at ``spin_rate``.
+
+        The angular momentum ``I_y Omega a_y`` of a wheelset about its rolled and yawed axle
+        ``a_y = (-yaw, 1, roll)`` changes at ``I_y Omega (-yaw_dot, 0, roll_dot)``, so the roll and
+        yaw equations read ``I_x roll'' - I_y Omega yaw' = M_x``, ``I_z yaw'' + I_y Omega roll' = M_z``:
+        ``G`` is skew-symmetric (``v.T G v = 0``: no work) and enters as ``M a + (C + G) v + K q = f``.
+        ``model``: ``"none"`` (zero), ``"rigid"`` (the rigid-body roll/yaw coupling of every
+        wheelset, elastic ones included); ``"rigid_and_elastic"`` is not available in this model.
+
+        References
+        ----------
+        Zhai (2009), wheelset equations of motion (terms I_wy V / R0).
+        """
+        if model not in GYROSCOPIC_OPTIONS:
+            raise ValueError(f"gyroscopic: expected one of {list(GYROSCOPIC_OPTIONS)}, got {model!r}")
+        if model == "rigid_and_elastic":
+            raise ValueError(
+                "gyroscopic: 'rigid_and_elastic' (gyroscopic matrix of the elastic bending modes) is not "
+                "implemented in this model; use 'rigid' (rigid-body roll/yaw coupling) or 'none'"
+            )
+        G = np.zeros((self.n_dof, self.n_dof))
+        if model == "none":
+            return G
+        for i in range(N_WHEELSETS):
+            name = f"wheelset_{i + 1}"
+            roll, yaw, spin = (self.dof(f"{name}.{d}") for d in ("roll", "yaw", "spin"))
+            h = self.mass[spin] * spin_rate
+            G[roll, yaw] -= h
+            G[yaw, roll] += h
+        return G
 
     def total_mass(self):
         """Mass of all bodies [kg]."""

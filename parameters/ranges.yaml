@@ -28,6 +28,9 @@ groups:
            secondary_stiffness_longitudinal, secondary_stiffness_lateral, secondary_stiffness_vertical,
            pad_stiffness_vertical, pad_stiffness_lateral, ballast_stiffness, ballast_shear_stiffness,
            ballast_lateral_stiffness, subgrade_stiffness]
+  - range: "(0, inf)"
+    reason: a Maxwell element (damper in series with its end stiffness) needs a positive series stiffness and positive damping in both branches of its blow-off law, and a positive blow-off force (zero series stiffness or damping would decouple or lock it)
+    keys: [yaw_damper_series_stiffness, yaw_damper_damping, yaw_damper_blowoff_damping, yaw_damper_blowoff_force]
   - range: "[0, inf)"
     reason: a viscous damping coefficient is non-negative (zero for no damper)
     keys: [primary_damping_vertical, primary_damping_lateral, primary_damping_longitudinal,
@@ -44,7 +47,7 @@ groups:
     reason: a dimension (length, diameter, thickness, spacing, half-distance) is positive
     keys: [nominal_rolling_radius, back_to_back, gauge, rail_centre_distance, rail_foot_width,
            rail_centroid_below_head, sleeper_spacing, sleeper_length, half_bogie_centre_distance,
-           half_wheelbase, half_primary_spring_span, half_secondary_spring_span, axle_body_diameter,
+           half_wheelbase, half_primary_spring_span, half_secondary_spring_span, half_yaw_damper_span, axle_body_diameter,
            wheel_seat_diameter, dust_guard_diameter, journal_diameter, hub_outer_diameter, rim_width,
            rim_thickness, web_thickness_hub, web_thickness_rim, brake_disc_width]
   - range: "[0, inf)"

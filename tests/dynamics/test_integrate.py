@@ -318,3 +318,29 @@ def test_explicit_damping_lowers_the_stability_limit():
     assert np.abs(r.u[:, 0]).max() > 1e5  # ... and the run grows: rho^n = 1e8
     # well inside the bound the per-step decay is exp(-zeta Omega), to O(Omega^3) = 1e-6
     assert spectral_radius(0.01, zeta=zeta) == pytest.approx(np.exp(-zeta * 0.01), rel=1e-6)
+
+
+def test_first_order_state_decays_at_its_rate_and_is_stable_below_tau():
+    # w' = -w / tau carried as the last entry of v (first_order=1) beside an oscillator: w follows
+    # exp(-t / tau) to the AB2 error (second order: relative error ~ (dt / tau)^2 t / tau), its u
+    # entry is held; the AB2 update of w is stable for dt < tau and grows beyond (real-axis
+    # interval (-1, 0) of the two-step Adams-Bashforth method).
+    tau = 0.02
+
+    def acc(t, u, v):
+        return np.array([-(OMEGA**2) * u[0], -v[1] / tau])
+
+    dt = tau / 50
+    r = integrate(acc, [1.0, 0.0], [0.0, 1.0], (0.0, 5 * tau), dt, first_order=1)
+    np.testing.assert_allclose(r.v[:, 1], np.exp(-r.t / tau), rtol=5 * 5 * (dt / tau) ** 2, atol=1e-12)
+    np.testing.assert_array_equal(r.u[:, 1], 0.0)
+    np.testing.assert_allclose(r.u[:, 0], np.cos(OMEGA * r.t), atol=1e-3)
+    for factor, grows in ((0.95, False), (1.05, True)):
+        dt = factor * tau
+        r = integrate(acc, [0.0, 0.0], [0.0, 1.0], (0.0, 400 * dt), dt, first_order=1)
+        assert bool(abs(r.v[-1, 1]) > 1.0) == grows
+
+
+def test_first_order_count_is_checked():
+    with pytest.raises(ValueError, match="first_order"):
+        integrate(oscillator(OMEGA), [1.0], [0.0], (0.0, 1e-3), 1e-4, first_order=2)

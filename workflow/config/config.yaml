@@ -67,6 +67,10 @@ dynamics:
   timoshenko_branches: lower  # keep the deflection branch of each vertical rail mode (the shear branch starts at 5.7 kHz)
   residual_compliance: true   # static compliance of the rail modes left out, in series with the Hertz contact
   elastic_modes: [first_bending_vertical, first_bending_lateral]
+  # gyroscopic moments of the spinning wheelsets (I_y V / r0 coupling roll and yaw; Zhai 2009):
+  # rigid (the rigid-body terms, for rigid and elastic wheelsets alike) or none; recorded in each
+  # run's attributes. rigid_and_elastic (the elastic modes' gyroscopic matrix) is not implemented
+  gyroscopic: rigid
   # largest relative difference between the vehicle set's wheelset_mass and the FE wheelset's
   # rigid_body_mass for a case that takes the mass from the FE dataset (its default); a case with
   # wheelset_mass: vehicle keeps the vehicle set's values and records both

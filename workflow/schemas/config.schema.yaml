@@ -86,6 +86,8 @@ properties:
       residual_compliance: {type: boolean}
       track_length: {type: [number, "null"], exclusiveMinimum: 0}
       elastic_modes: {type: array, items: {type: string}, minItems: 1}
+      gyroscopic: {enum: [none, rigid, rigid_and_elastic], default: rigid,
+                   description: "gyroscopic terms of the spinning wheelsets (dynamics.vehicle.Vehicle.gyroscopic_matrix); rigid_and_elastic is refused by the model"}
       wheelset_mass_tolerance: {type: number, exclusiveMinimum: 0, default: 0.05,
                                 description: "largest relative difference vehicle - FE wheelset mass for a case taking the mass from the FE dataset"}
       contact_table:

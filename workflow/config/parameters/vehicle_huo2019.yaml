@@ -2,7 +2,9 @@ title: >-
   High-speed passenger car: masses, inertias and suspension of Huo & Dai (2019), Table 1 (Set A of
   the reference notes), with the lateral spans and heights from Set C, which Huo & Dai do not
   give. Primary values are per axle box, secondary values per bogie side: an assumed reading of
-  Set A, which does not say, so those entries are tagged `assumed` (reason in their note).
+  Set A, which does not say, so those entries are tagged `assumed` (reason in their note). Huo &
+  Dai list no anti-yaw dampers; the yaw dampers (Maxwell elements with a blow-off) are those of
+  Set C, one per bogie side (an assumed reading).
 entries:
   carbody_mass:                   {value: 34500.0,   units: kg,    status: verified, source: "huo2019 Table 1"}
   carbody_roll_inertia:           {value: 124304.0,  units: kg m2, status: verified, source: "huo2019 Table 1"}
@@ -36,3 +38,8 @@ entries:
   secondary_above_frame_cog:      {value: 0.162,     units: m, status: verified, source: "math_probl_eng_2019_7163732 Table 2 (bogie frame centre of gravity to secondary suspension)"}
   frame_cog_above_axle:           {value: 0.148,     units: m, status: verified, source: "math_probl_eng_2019_7163732 Table 2 (bogie frame centre of gravity to wheelset centre)"}
   primary_spring_above_axle:      {value: 0.0,       units: m, status: assumed,  source: "parameter_notes section 1", note: "primary springs act at the axle-box centre height"}
+  yaw_damper_series_stiffness:    {value: 10.0e+6,   units: N m-1, status: assumed, source: "math_probl_eng_2019_7163732 Table 2 (yaw damper series stiffness)", note: "value of Set C, another vehicle (huo2019 lists no yaw damper); the table does not say per which element: taken per damper, one damper per bogie side, an assumed reading"}
+  yaw_damper_damping:             {value: 300.0e+3,  units: N s m-1, status: assumed, source: "math_probl_eng_2019_7163732 Table 2 (yaw damper damping before blow-off)", note: "value of Set C, another vehicle; per damper, one per bogie side, an assumed reading"}
+  yaw_damper_blowoff_force:       {value: 3.0e+3,    units: N, status: assumed, source: "math_probl_eng_2019_7163732 Table 2 (yaw damper blow-off force)", note: "value of Set C, another vehicle; with the damping above it gives the printed blow-off velocity 0.01 m/s; per damper, an assumed reading"}
+  yaw_damper_blowoff_damping:     {value: 20.0e+3,   units: N s m-1, status: assumed, source: "math_probl_eng_2019_7163732 Table 2 (yaw damper damping after blow-off)", note: "value of Set C, another vehicle; per damper, an assumed reading"}
+  half_yaw_damper_span:           {value: 1.35,      units: m, status: verified, source: "math_probl_eng_2019_7163732 Table 2 (half of yaw damper arm)"}

@@ -1,0 +1,232 @@
+"""Linear stability of the vehicle on a rigid, perfect track: eigenvalues against speed, critical speed.
+
+The coupled model of :mod:`dynamics.system` (rigid wheelsets, rails rigid and immovable, no
+irregularity) is linearised about its steady centred rolling (:meth:`CoupledSystem.static_equilibrium`)
+by central differences of its acceleration function, so the linear model is the time-domain
+model's own tangent: contact geometry at the centred position (rolling-radius difference and
+contact-angle slopes of the tabulated profile pair, i.e. the tangent conicity there, and the
+gravitational stiffness), Kalker's creep coefficients of the static loads (Shen-Hedrick-Elkins
+at the steady spin creepage), suspension, yaw dampers (Maxwell states) and gyroscopic terms. With
+the state ``x = (q, q_dot, e)`` (displacements, velocities, Maxwell series-spring deflections),
+``x_dot = A x`` and each eigenvalue ``s = -zeta omega_n + i omega_d`` is a mode of frequency
+``omega_d / 2 pi`` and damping ratio ``zeta = -Re(s) / |s|``.
+
+A mode is lateral when more than half of its kinetic energy ``sum_j m_j |q_j|^2`` lies in the
+lateral, roll and yaw DOFs; it is named after what carries most of that energy: ``carbody
+hunting`` (the carbody), ``wheelset roll`` (the wheelsets' roll, on the vertical contact
+stiffness: a mode of a few hundred Hz) or ``bogie hunting`` (frames and wheelsets otherwise). The linear critical
+speed is the lowest speed at which the least-damped lateral mode's damping ratio falls to zero
+(bracketed on the speed list, then located by Brent's method).
+
+References
+----------
+Wickens (2003), Fundamentals of Rail Vehicle Dynamics, chapters 2-4 (linear hunting stability);
+Zhai (2009), chapter 2 (vehicle equations); Kalker (1990) (creep coefficients).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from dynamics.excitation import HarmonicIrregularity
+from dynamics.system import CoupledSystem
+from dynamics.track import RigidTrack
+
+#: DOF kinds of the lateral plane; the rest (vertical, pitch, spin) are the vertical plane.
+LATERAL_DOFS = ("lateral", "roll", "yaw")
+BODIES = ("carbody", "frame_1", "frame_2", "wheelset_1", "wheelset_2", "wheelset_3", "wheelset_4")
+DIFFERENCE_STEP = 1.0e-7  # [m, rad, m s-1, rad s-1] central-difference step of the Jacobian
+
+
+def check_speeds(speeds, key="stability.speeds_kmh"):
+    """Speeds as a float array, refused (naming ``key``) unless non-empty, positive and increasing."""
+    v = np.asarray(speeds, dtype=float)
+    if v.ndim != 1 or v.size == 0:
+        raise ValueError(f"{key}: expected a non-empty list of speeds, got {speeds!r}")
+    if not (np.all(np.isfinite(v)) and np.all(v > 0)):
+        raise ValueError(f"{key}: every speed must be a positive number, got {speeds!r}")
+    if np.any(np.diff(v) <= 0):
+        raise ValueError(f"{key}: speeds must be strictly increasing, got {speeds!r}")
+    return v
+
+
+def rigid_track_system(vehicle, contact, geometry, speed, *, gyroscopic="rigid"):
+    """The vehicle on a rigid, perfect track at ``speed`` [m s-1] (a :class:`CoupledSystem`)."""
+    return CoupledSystem(
+        vehicle,
+        RigidTrack(),
+        contact,
+        HarmonicIrregularity(1.0, 0.0),
+        geometry,
+        speed=speed,
+        start=0.0,
+        gyroscopic=gyroscopic,
+    )
+
+
+def state_matrix(system, u0, v0, step=DIFFERENCE_STEP):
+    """``A`` of ``x_dot = A (x - x0)`` about the steady state ``(u0, v0)`` of a rigid-track system.
+
+    ``x = (q, q_dot, e)``: the ``n`` vehicle DOFs, their velocities and the ``m`` Maxwell
+    states (module docstring); ``A`` is (2n + m) square, from central differences of
+    ``system.acceleration`` with ``step``.
+    """
+    if system.track.n_dof:
+        raise ValueError("state_matrix: expected a system on a rigid track (no track DOFs)")
+    n, m = system.n_vehicle, system.n_first_order
+    x0 = np.concatenate([u0[:n], v0[:n], v0[n : n + m]])
+
+    def rate(x):
+        u, v = u0.copy(), v0.copy()
+        u[:n], v[:n], v[n : n + m] = x[:n], x[n : 2 * n], x[2 * n :]
+        a = system.acceleration(0.0, u, v)
+        return np.concatenate([x[n : 2 * n], a[:n], a[n : n + m]])
+
+    A = np.empty((x0.size, x0.size))
+    for j in range(x0.size):
+        dx = np.zeros_like(x0)
+        dx[j] = step
+        A[:, j] = (rate(x0 + dx) - rate(x0 - dx)) / (2 * step)
+    return A
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Eigenvalues of a state matrix, one per mode (``Im(s) >= 0``), sorted by frequency.
+
+    Attributes
+    ----------
+    eigenvalue : ndarray, complex [s-1]
+    frequency : ndarray [Hz], damped frequency ``Im(s) / 2 pi``
+    damping_ratio : ndarray [1], ``-Re(s) / |s|``
+    participation : ndarray (mode, body) [1]
+        Share of the mode's kinetic energy in the lateral-plane DOFs of each body of :data:`BODIES`.
+    lateral_share : ndarray [1], share of the kinetic energy in the lateral-plane DOFs
+    roll_share : ndarray [1], share of the kinetic energy in the wheelsets' roll
+    shape : ndarray (mode, n) complex, displacement part of the eigenvector
+    vector : ndarray (mode, 2n + m) complex, the whole eigenvector
+    """
+
+    eigenvalue: np.ndarray
+    frequency: np.ndarray
+    damping_ratio: np.ndarray
+    participation: np.ndarray
+    lateral_share: np.ndarray
+    roll_share: np.ndarray
+    shape: np.ndarray
+    vector: np.ndarray
+
+    def is_lateral(self):
+        """Lateral modes (more than half of the kinetic energy in lateral, roll and yaw)."""
+        return self.lateral_share > 0.5
+
+    def kind(self, k):
+        """Name of mode ``k`` (module docstring): ``"carbody hunting"``, ``"wheelset roll"``,
+        ``"bogie hunting"``, or ``"vertical"`` for a mode that is not lateral."""
+        if not self.is_lateral()[k]:
+            return "vertical"
+        if self.participation[k, 0] > 0.5 * self.lateral_share[k]:
+            return "carbody hunting"
+        if self.roll_share[k] > 0.5 * self.lateral_share[k]:
+            return "wheelset roll"
+        return "bogie hunting"
+
+
+def modes(A, vehicle, *, zero_tolerance=1e-6):
+    """Modes of the state matrix ``A`` of :func:`state_matrix` for ``vehicle`` (:class:`Modes`).
+
+    Eigenvalues with ``|s| < zero_tolerance`` [s-1] (the cyclic spin angles) are dropped.
+    """
+    n = vehicle.n_dof
+    s, X = np.linalg.eig(A)
+    keep = (s.imag >= 0) & (np.abs(s) > zero_tolerance)
+    s, X = s[keep], X[:, keep]
+    order = np.lexsort((s.real, s.imag))
+    s, X = s[order], X[:, order]
+    q = X[:n].T
+    energy = vehicle.mass * np.abs(q) ** 2
+    total = energy.sum(axis=1)
+    total[total == 0] = 1.0
+    lateral = np.array([name.split(".")[1] in LATERAL_DOFS for name in vehicle.dof_names])
+    body = np.array([name.split(".")[0] for name in vehicle.dof_names])
+    wheelset_roll = np.array([n.startswith("wheelset_") and n.endswith(".roll") for n in vehicle.dof_names])
+    participation = np.stack([(energy[:, lateral & (body == b)]).sum(axis=1) / total for b in BODIES], axis=1)
+    return Modes(
+        eigenvalue=s,
+        frequency=s.imag / (2 * np.pi),
+        damping_ratio=-s.real / np.abs(s),
+        participation=participation,
+        lateral_share=energy[:, lateral].sum(axis=1) / total,
+        roll_share=energy[:, wheelset_roll].sum(axis=1) / total,
+        shape=q,
+        vector=X.T,
+    )
+
+
+def linear_modes(vehicle, contact, geometry, speed, *, gyroscopic="rigid"):
+    """Modes of the vehicle at ``speed`` [m s-1] on a rigid, perfect track; also the system and steady state."""
+    system = rigid_track_system(vehicle, contact, geometry, speed, gyroscopic=gyroscopic)
+    u0, v0, _ = system.static_equilibrium()
+    return modes(state_matrix(system, u0, v0), vehicle), system, (u0, v0)
+
+
+def least_damped_lateral(m):
+    """Index of the least-damped lateral mode of :class:`Modes` ``m``."""
+    lateral = np.flatnonzero(m.is_lateral())
+    if lateral.size == 0:
+        raise ValueError("no lateral mode found")
+    return int(lateral[np.argmin(m.damping_ratio[lateral])])
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """Result of :func:`critical_speed`.
+
+    Attributes
+    ----------
+    speed : float [m s-1], or nan when every speed of the list is stable
+    mode_kind : str, name of the mode that loses stability (``""`` if none)
+    frequency : float [Hz], its frequency at the critical speed (nan if none)
+    """
+
+    speed: float
+    mode_kind: str
+    frequency: float
+
+
+def critical_speed(vehicle, contact, geometry, speeds, minimum_damping, *, gyroscopic="rigid", xtol=0.05):
+    """Lowest speed [m s-1] at which the least-damped lateral mode's damping ratio crosses zero.
+
+    ``speeds`` [m s-1] and ``minimum_damping`` (the least lateral damping ratio at each, from
+    :func:`least_damped_lateral`) bracket the first sign change; Brent's method locates it to
+    ``xtol`` [m s-1]. Unstable at the first speed: that speed is returned.
+    """
+    zeta = np.asarray(minimum_damping, dtype=float)
+    below = np.flatnonzero(zeta <= 0)
+    if below.size == 0:
+        return CriticalSpeed(np.nan, "", np.nan)
+
+    def least(V):
+        m, _, _ = linear_modes(vehicle, contact, geometry, V, gyroscopic=gyroscopic)
+        return m, least_damped_lateral(m)
+
+    def least_damping(V):
+        m, k = least(V)
+        return m.damping_ratio[k]
+
+    i = below[0]
+    V = float(speeds[0]) if i == 0 else scipy.optimize.brentq(least_damping, speeds[i - 1], speeds[i], xtol=xtol)
+    m, k = least(V)
+    return CriticalSpeed(float(V), m.kind(k), float(m.frequency[k]))
+
+
+def centred_conicity(contact, eta0, step=1.0e-6):
+    """Tangent conicity ``d r / d y`` [1] of the tabulated contact at the centred wheel position ``eta0`` [m].
+
+    For a symmetric pair the rolling-radius difference of the wheelset is ``2 (dr/dy) y`` to first
+    order, so this is the conicity of the linear model (central difference over ``+-step``).
+    """
+    pose = dict(wheel_vertical=0.0, wheel_roll=0.0, rail_lateral=0.0, rail_vertical=0.0, rail_roll=0.0)
+    r = [float(contact.evaluate(eta0 + d, **pose)["rolling_radius"]) for d in (step, -step)]
+    return (r[0] - r[1]) / (2 * step)
