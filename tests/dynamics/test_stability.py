@@ -1,0 +1,132 @@
+"""dynamics.stability: linear modes of the vehicle on a rigid track against closed forms and the time domain."""
+
+import numpy as np
+import pytest
+import scipy.optimize
+
+from dynamics import stability
+from dynamics.contact.model import centred_contact
+from dynamics.integrate import integrate
+from dynamics.system import RailGeometry
+from dynamics.vehicle import YAW_DAMPER_KEYS, Vehicle
+from tests.shipped import CONFIG, build_inputs
+
+
+@pytest.fixture(scope="module")
+def model():
+    """Vehicle values, contact, rail geometry and nominal radius of the shipped sets."""
+    inputs = build_inputs()
+    c, ws = inputs["contact_values"], inputs["wheelset_values"]
+    ct = CONFIG["dynamics"]["contact_table"]
+    r0, b0 = c["nominal_rolling_radius"], ws["rolling_circle_y"]
+    contact, eta0, (rail_y, rail_z) = centred_contact(
+        inputs["wheel"],
+        inputs["rail"],
+        c,
+        rolling_circle_y=b0,
+        lateral_half_range=ct["lateral_half_range"],
+        roll_half_range=ct["roll_half_range"],
+        n_lateral=ct["n_lateral"],
+        n_roll=ct["n_roll"],
+    )
+    geometry = RailGeometry(rail_y, rail_z, b0, r0, inputs["track_values"]["rail_centroid_below_head"])
+    return dict(values=dict(inputs["vehicle_values"].values), contact=contact, eta0=eta0, geometry=geometry)
+
+
+def test_free_wheelset_kinematic_mode_at_klingels_frequency(model):
+    # Wheelsets without longitudinal and lateral guidance at 10 m/s: the linear model's
+    # lateral wheelset mode is Klingel's kinematic oscillation, omega = V sqrt(lambda / (r0 b0)),
+    # with lambda the tangent conicity of the centred contact (the linear model's), and nearly
+    # undamped. Within 5 % (as the time-domain Klingel test): inertia, the gravitational stiffness
+    # and the spin creep shift it (measured +4 %).
+    values = dict(model["values"])
+    for key in ("primary_stiffness_longitudinal", "primary_stiffness_lateral", "primary_damping_lateral"):
+        values[key] = 0.0
+    g = model["geometry"]
+    V = 10.0
+    m, _, _ = stability.linear_modes(Vehicle(values, g.nominal_radius), model["contact"], g, V)
+    lam = stability.centred_conicity(model["contact"], model["eta0"])
+    f_klingel = V * np.sqrt(lam / (g.nominal_radius * g.wheel_lateral)) / (2 * np.pi)
+    wheelset = m.participation[:, 3:].sum(axis=1) > 0.5 * m.lateral_share
+    k = np.flatnonzero(wheelset & m.is_lateral() & (m.frequency > 0))
+    nearest = k[np.argmin(np.abs(m.frequency[k] - f_klingel))]
+    assert m.frequency[nearest] == pytest.approx(f_klingel, rel=0.05)
+    assert abs(m.damping_ratio[nearest]) < 0.05
+
+
+def _time_domain_mode(model, values, V, mode, duration, dt):
+    """Frequency [Hz] and decay rate [s-1] of the coupled model on a rigid track started in
+    ``mode`` of the linear model (the real part of its eigenvector, largest displacement 10 um)."""
+    g = model["geometry"]
+    vehicle = Vehicle(values, g.nominal_radius)
+    m, system, (u0, v0) = stability.linear_modes(vehicle, model["contact"], g, V)
+    k = mode(m)
+    n, nm = system.n_vehicle, system.n_first_order
+    X = m.vector[k]
+    X = X * np.exp(-1j * np.angle(X[np.argmax(np.abs(X[:n]))]))  # largest displacement real
+    x = X.real * 1e-5 / np.abs(X[:n]).max()
+    u, v = u0.copy(), v0.copy()
+    u[:n] += x[:n]
+    v[:n] += x[n : 2 * n]
+    v[n : n + nm] += x[2 * n :]
+    r = integrate(system.acceleration, u, v, (0.0, duration), dt, save=("u",), first_order=nm)
+    dof = int(np.argmax(np.abs(m.shape[k]) * np.sqrt(vehicle.mass)))
+    y = r.u[:, dof] - u0[dof]
+    s = m.eigenvalue[k]
+
+    def model_signal(t, a, b, sigma, omega):
+        return np.exp(sigma * t) * (a * np.cos(omega * t) + b * np.sin(omega * t))
+
+    guess = (y[0], 0.0, 0.9 * s.real, 1.1 * s.imag)  # started off the linear values
+    (_, _, sigma, omega), _ = scipy.optimize.curve_fit(model_signal, r.t, y, p0=guess, maxfev=20000)
+    return m, k, omega / (2 * np.pi), -sigma
+
+
+@pytest.mark.parametrize(
+    "which, duration, dt",
+    [("least damped lateral", 0.1, 1.0e-5), ("least damped hunting", 4.0, 1.0e-4)],
+)
+def test_linear_modes_match_the_time_domain_at_300_kmh(model, which, duration, dt):
+    # The coupled time-domain model started in one linear mode (10 um) keeps to it: its frequency
+    # and decay rate agree with the eigenvalue within 5 % (issue 12). The least-damped lateral
+    # mode is the wheelsets' roll on the contact stiffness (about 245 Hz); the least-damped
+    # hunting mode, of the carbody (about 0.6 Hz).
+    def mode(m):
+        lateral = np.flatnonzero(m.is_lateral())
+        if which == "least damped hunting":
+            lateral = [k for k in lateral if m.kind(k).endswith("hunting")]
+        return lateral[int(np.argmin(m.damping_ratio[lateral]))]
+
+    m, k, f, decay = _time_domain_mode(model, model["values"], 300 / 3.6, mode, duration, dt)
+    s = m.eigenvalue[k]
+    assert f == pytest.approx(s.imag / (2 * np.pi), rel=0.05)
+    assert decay == pytest.approx(-s.real, rel=0.05)
+
+
+def test_yaw_dampers_raise_the_critical_speed(model):
+    # Without yaw dampers the shipped vehicle hunts (bogie mode) from about 320 km/h on this
+    # rigid track (the time-domain sweep of issue 12 found the growth changing sign near 350 km/h
+    # on the flexible track); with them the damping ratio of every lateral mode stays positive
+    # to 600 km/h.
+    g = model["geometry"]
+    speeds = np.array([250.0, 300.0, 350.0, 400.0, 600.0]) / 3.6
+    result = {}
+    for label, values in (
+        ("without", {k: v for k, v in model["values"].items() if k not in YAW_DAMPER_KEYS}),
+        ("with", model["values"]),
+    ):
+        vehicle = Vehicle(values, g.nominal_radius)
+        zeta = []
+        for V in speeds:
+            m, _, _ = stability.linear_modes(vehicle, model["contact"], g, V)
+            zeta.append(m.damping_ratio[stability.least_damped_lateral(m)])
+        result[label] = stability.critical_speed(vehicle, model["contact"], g, speeds, zeta)
+    assert 280 / 3.6 < result["without"].speed < 380 / 3.6
+    assert result["without"].mode_kind == "bogie hunting"
+    assert np.isnan(result["with"].speed)
+
+
+@pytest.mark.parametrize("speeds, error", [([], "non-empty"), ([300, 200], "increasing"), ([0, 100], "positive")])
+def test_bad_speed_list_refused(speeds, error):
+    with pytest.raises(ValueError, match=f"stability.speeds_kmh.*{error}"):
+        stability.check_speeds(speeds)
