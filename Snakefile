@@ -18,6 +18,7 @@ include: "workflow/rules/fem.smk"
 include: "workflow/rules/contact.smk"
 include: "workflow/rules/track.smk"
 include: "workflow/rules/dynamics.smk"
+include: "workflow/rules/stability.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/archive.smk"
@@ -48,6 +49,8 @@ rule all:
         "results/figures/fig11_white_noise_spectra.png",
         "results/analysis/sweep.nc",
         "results/figures/fig13_resonance_sweep.png",
+        "results/stability/eigen.nc",
+        "results/figures/stability_root_locus.png",
         "results/report.md",
         "results/report.html",
     default_target: True

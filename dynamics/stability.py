@@ -28,10 +28,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.optimize
+import xarray as xr
 
 from dynamics.excitation import HarmonicIrregularity
 from dynamics.system import CoupledSystem
 from dynamics.track import RigidTrack
+from dynamics.vehicle import YAW_DAMPER_KEYS, Vehicle
 
 #: DOF kinds of the lateral plane; the rest (vertical, pitch, spin) are the vertical plane.
 LATERAL_DOFS = ("lateral", "roll", "yaw")
@@ -230,3 +232,148 @@ def centred_conicity(contact, eta0, step=1.0e-6):
     pose = dict(wheel_vertical=0.0, wheel_roll=0.0, rail_lateral=0.0, rail_vertical=0.0, rail_roll=0.0)
     r = [float(contact.evaluate(eta0 + d, **pose)["rolling_radius"]) for d in (step, -step)]
     return (r[0] - r[1]) / (2 * step)
+
+
+def speed_sweep(vehicle, contact, geometry, speeds, *, gyroscopic="rigid"):
+    """:class:`Modes` at each of ``speeds`` [m s-1] and the least lateral damping ratio at each."""
+    result = [linear_modes(vehicle, contact, geometry, V, gyroscopic=gyroscopic)[0] for V in speeds]
+    return result, np.array([m.damping_ratio[least_damped_lateral(m)] for m in result])
+
+
+#: Model variants of :func:`stability_dataset`: (name, yaw dampers kept, gyroscopic model; None: as configured).
+VARIANTS = (
+    ("configured", True, None),
+    ("without yaw dampers", False, None),
+    ("without gyroscopic terms", True, "none"),
+    ("without yaw dampers and gyroscopic terms", False, "none"),
+)
+
+
+def stability_dataset(values, nominal_radius, contact, geometry, speeds, *, gyroscopic="rigid"):
+    """Eigenvalue analysis against speed as an ``xr.Dataset`` (no provenance).
+
+    Dimensions ``speed`` x ``mode`` (modes of one speed sorted by frequency, padded with NaN),
+    ``body`` (:data:`BODIES`) and ``variant`` (:data:`VARIANTS`: the critical speed of the vehicle
+    as configured, and without its yaw dampers and/or gyroscopic terms).
+
+    Parameters
+    ----------
+    values : mapping, vehicle parameters (:data:`dynamics.vehicle.VEHICLE_KEYS`, yaw dampers optional)
+    nominal_radius : float [m]
+    contact : WheelRailContact, geometry : RailGeometry
+    speeds : array [m s-1], checked by :func:`check_speeds`
+    gyroscopic : {"rigid", "none"}
+    """
+    speeds = check_speeds(speeds, key="speeds")
+    vehicle = Vehicle(values, nominal_radius)
+    sweep, least = speed_sweep(vehicle, contact, geometry, speeds, gyroscopic=gyroscopic)
+    n_modes = max(m.eigenvalue.size for m in sweep)
+    shape = (speeds.size, n_modes)
+    eigenvalue = np.full(shape, np.nan + 1j * np.nan)
+    participation = np.full(shape + (len(BODIES),), np.nan)
+    lateral_share = np.full(shape, np.nan)
+    kind = np.full(shape, "", dtype=object)
+    least_index = np.empty(speeds.size, dtype=int)
+    for i, m in enumerate(sweep):
+        n = m.eigenvalue.size
+        eigenvalue[i, :n] = m.eigenvalue
+        participation[i, :n] = m.participation
+        lateral_share[i, :n] = m.lateral_share
+        kind[i, :n] = [m.kind(k) for k in range(n)]
+        least_index[i] = least_damped_lateral(m)
+    rows = np.arange(speeds.size)
+    critical = []
+    for name, yaw_dampers, variant_gyroscopic in VARIANTS:
+        model_gyroscopic = gyroscopic if variant_gyroscopic is None else variant_gyroscopic
+        if name == "configured":
+            result = critical_speed(vehicle, contact, geometry, speeds, least, gyroscopic=model_gyroscopic)
+        else:
+            variant = Vehicle(
+                {k: v for k, v in values.items() if yaw_dampers or k not in YAW_DAMPER_KEYS}, nominal_radius
+            )
+            _, zeta = speed_sweep(variant, contact, geometry, speeds, gyroscopic=model_gyroscopic)
+            result = critical_speed(variant, contact, geometry, speeds, zeta, gyroscopic=model_gyroscopic)
+        critical.append(result)
+    ds = xr.Dataset(
+        {
+            "frequency": (
+                ("speed", "mode"),
+                eigenvalue.imag / (2 * np.pi),
+                {"units": "Hz", "long_name": "damped natural frequency"},
+            ),
+            "damping_ratio": (
+                ("speed", "mode"),
+                -eigenvalue.real / np.abs(eigenvalue),
+                {"units": "1", "long_name": "modal damping ratio -Re(s)/|s|"},
+            ),
+            "decay_rate": (
+                ("speed", "mode"),
+                -eigenvalue.real,
+                {"units": "s-1", "long_name": "decay rate -Re(s) (negative: growth)"},
+            ),
+            "participation": (
+                ("speed", "mode", "body"),
+                participation,
+                {
+                    "units": "1",
+                    "long_name": "share of the mode's kinetic energy in the body's lateral, roll and yaw motion",
+                },
+            ),
+            "lateral_share": (
+                ("speed", "mode"),
+                lateral_share,
+                {"units": "1", "long_name": "share of the mode's kinetic energy in lateral, roll and yaw motion"},
+            ),
+            "mode_kind": (
+                ("speed", "mode"),
+                kind.astype(str),
+                {"long_name": "mode name (carbody hunting, bogie hunting, wheelset roll, vertical)"},
+            ),
+            "least_damped_lateral_mode": (
+                ("speed",),
+                least_index,
+                {"units": "1", "long_name": "index of the least-damped lateral mode"},
+            ),
+            "least_lateral_damping_ratio": (
+                ("speed",),
+                least,
+                {"units": "1", "long_name": "damping ratio of the least-damped lateral mode"},
+            ),
+            "least_damped_lateral_frequency": (
+                ("speed",),
+                eigenvalue.imag[rows, least_index] / (2 * np.pi),
+                {"units": "Hz", "long_name": "frequency of the least-damped lateral mode"},
+            ),
+            "critical_speed": (
+                ("variant",),
+                [c.speed for c in critical],
+                {"units": "m s-1", "long_name": "linear critical speed (NaN: stable over the speed list)"},
+            ),
+            "critical_mode_kind": (
+                ("variant",),
+                [c.mode_kind for c in critical],
+                {"long_name": "mode that loses stability"},
+            ),
+            "critical_frequency": (
+                ("variant",),
+                [c.frequency for c in critical],
+                {"units": "Hz", "long_name": "frequency of that mode at the critical speed"},
+            ),
+        },
+        coords={
+            "speed": ("speed", speeds, {"units": "m s-1", "long_name": "running speed"}),
+            "mode": ("mode", np.arange(n_modes), {"long_name": "mode number at one speed, by frequency"}),
+            "body": ("body", list(BODIES), {"long_name": "body"}),
+            "variant": ("variant", [v[0] for v in VARIANTS], {"long_name": "model variant"}),
+        },
+    )
+    ds.attrs.update(
+        gyroscopic=gyroscopic,
+        yaw_dampers=vehicle.n_maxwell,
+        critical_speed=critical[0].speed,
+        critical_speed_kmh=critical[0].speed * 3.6,
+        hunting_mode=critical[0].mode_kind,
+        hunting_frequency=critical[0].frequency,
+        highest_speed_kmh=speeds[-1] * 3.6,
+    )
+    return ds

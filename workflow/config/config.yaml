@@ -167,6 +167,13 @@ sweep:
   wheelset_mass: vehicle      # as the study's cases
   resonance_case: resonance_v500
 
+# Linear stability (rule compute_stability): eigenvalues of the vehicle with rigid wheelsets on a
+# rigid, perfect track, linearised about steady centred rolling, at each speed (km/h, strictly
+# increasing); the critical speed is located between the first two speeds that bracket it.
+stability:
+  speeds_kmh: [50, 100, 150, 200, 250, 300, 350, 400, 450, 500, 550, 600, 650, 700, 750, 800, 850, 900,
+               950, 1000, 1050, 1100, 1150, 1200]
+
 # Analysis of the runs (RW rigid, EW elastic wheelset; DIFF = EW - RW) and the study's figures.
 # Case names must be simulation cases above.
 analysis:

@@ -119,6 +119,13 @@ properties:
           required: [type]
           properties:
             type: {enum: [harmonic, white_noise, spectrum, file]}
+  stability:
+    type: object
+    required: [speeds_kmh]
+    additionalProperties: false
+    properties:
+      speeds_kmh: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1,
+                   description: "speeds of the eigenvalue analysis, strictly increasing (checked by dynamics.stability.check_speeds)"}
   analysis:
     type: object
     required: [channel, receptance_position, harmonic, white_noise, figures]
