@@ -385,10 +385,10 @@ def _find_bad_value(solver, max_displacement):
         ("velocity", solver.v, np.inf),
         ("acceleration", solver.a, np.inf),
     ):
-        m = np.max(np.abs(x))
-        if not m < limit:  # True for NaN, inf and a runaway
+        excess = np.abs(x) / limit
+        if not np.max(excess) < 1.0:  # True for NaN, inf and a runaway
             finite = np.isfinite(x)
-            i = int(np.argmin(finite)) if not finite.all() else int(np.argmax(np.abs(x)))
+            i = int(np.argmin(finite)) if not finite.all() else int(np.argmax(excess))
             return quantity, i, float(x[i])
     return None
 
@@ -397,7 +397,7 @@ def _raise_instability(solver, bad, dof_names, max_displacement):
     quantity, i, value = bad
     name = _dof_name(dof_names, i)
     if np.isfinite(value):
-        what = f"exceeds the bound {max_displacement:g} (value {value:.6g})"
+        what = f"exceeds the bound {np.broadcast_to(max_displacement, solver.u.shape)[i]:g} (value {value:.6g})"
     else:
         what = f"is {value}"
     raise NumericalInstabilityError(
@@ -459,8 +459,9 @@ def integrate(
         to keep them).
     dof_names : sequence of str, optional
         Names of the degrees of freedom, used in error messages.
-    max_displacement : float, optional
-        Bound on ``|u|`` (in the units of ``u``) above which the run counts as a runaway.
+    max_displacement : float or array_like (n,), optional
+        Bound on ``|u|`` (in the units of ``u``; per entry for an array, ``inf`` for none) above
+        which the run counts as a runaway.
     check_every : int
         Steps between two instability checks.
     omega_max : float [rad s-1], optional
@@ -499,7 +500,7 @@ def integrate(
     unknown = set(save) - {"u", "v", "a"}
     if unknown:
         raise ValueError(f"save: unknown quantities {sorted(unknown)}; expected a subset of ('u', 'v', 'a')")
-    if max_displacement is not None and not max_displacement > 0:
+    if max_displacement is not None and not np.all(np.asarray(max_displacement) > 0):
         raise ValueError(f"max_displacement must be positive, got {max_displacement}")
     if omega_max is not None:
         check_time_step(dt, omega_max, psi, phi)

@@ -25,6 +25,7 @@ from scipy.interpolate import CubicSpline
 from dynamics.contact.model import centred_contact, contact_tangent_stiffness
 from dynamics.excitation import SampledIrregularity, excitation_from_config
 from dynamics.integrate import check_time_step, integrate
+from dynamics.stability import GROWTH_RATE_LIMIT, lateral_growth
 from dynamics.system import SIDE_SIGN, CoupledSystem, RailGeometry
 from dynamics.track import Track, n_sleepers_for_length, required_length
 from dynamics.vehicle import GYROSCOPIC_OPTIONS, N_WHEELSETS, Vehicle
@@ -35,6 +36,11 @@ KMH = 1.0 / 3.6  # m s-1 per km/h
 
 class CaseError(ValueError):
     """A simulation case or setting that cannot be run, naming the key and what is expected."""
+
+
+class ContactTableExit(RuntimeError):
+    """A run whose wheel left the contact table: names the wheelset, its lateral displacement and
+    the time, and says "lateral instability" when the growth detector fired on the run so far."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -439,27 +445,61 @@ def run(built, settings, *, progress=False):
         if t >= n_lead * dt - 0.5 * dt:
             records.append(_record(system, t, u, v))
 
+    failure = {}
+
+    def acceleration(t, u, v):
+        try:
+            return system.acceleration(t, u, v)
+        except ValueError as exc:
+            if "contact table" not in str(exc):
+                raise
+            failure.update(t=t, y=u[system.wheelset_lateral_dofs].copy())
+            raise ContactTableExit(str(exc)) from exc
+
     names = (
         system.vehicle.dof_names
         + [f"track.{i}" for i in range(system.track.n_dof)]
         + [f"{e.name}.deflection" for e in system.vehicle.yaw_dampers]
     )
-    integrate(
-        system.acceleration,
-        built.u0,
-        built.v0,
-        (0.0, n_total * dt),
-        dt,
-        stride=stride,
-        save=(),
-        callback=store,
-        dof_names=names,
-        max_displacement=1.0,
-        omega_max=built.omega_max,
-        progress=progress,
-        first_order=system.n_first_order,
-    )
+    # 1 m or rad bounds a runaway; the spin-perturbation angles are cyclic and drift freely
+    # wherever the mean rolling radius differs from r0 (a wheelset off centre, hunting)
+    bound = np.where([name.endswith(".spin") for name in names], np.inf, 1.0)
+    try:
+        integrate(
+            acceleration,
+            built.u0,
+            built.v0,
+            (0.0, n_total * dt),
+            dt,
+            stride=stride,
+            save=(),
+            callback=store,
+            dof_names=names,
+            max_displacement=bound,
+            omega_max=built.omega_max,
+            progress=progress,
+            first_order=system.n_first_order,
+        )
+    except ContactTableExit as exc:
+        raise ContactTableExit(_contact_exit_message(failure, records, exc)) from exc.__cause__
     return _dataset(built, records, stride * dt)
+
+
+def _contact_exit_message(failure, records, exc):
+    """What :class:`ContactTableExit` says: the wheelset furthest off centre, the time, the growth."""
+    y = failure["y"]
+    k = int(np.argmax(np.abs(y)))
+    message = (
+        f"wheelset {k + 1} left the contact table at t = {failure['t']:.6g} s with a lateral displacement "
+        f"of {y[k] * 1e3:.3g} mm ({exc})"
+    )
+    if len(records) >= 6:
+        t = np.array([r["time"] for r in records])
+        growth = lateral_growth(t, np.array([r["vehicle_lateral"] for r in records]))
+        if growth.unstable:
+            return f"lateral instability: {message}; {growth.message([f'wheelset {i}' for i in range(1, 5)])}"
+        return f"{message}; no exponential growth of the lateral motion detected before (rate {growth.rate:.3g} 1/s)"
+    return message
 
 
 def _record(system, t, u, v):
@@ -486,6 +526,7 @@ def _record(system, t, u, v):
         wheel_yaw=c.wheel_rotation[:, 2],
         irregularity=c.irregularity_vertical,
         vehicle=uv.copy(),
+        vehicle_lateral=uv[system.wheelset_lateral_dofs],
         yaw_damper_force=system.vehicle.maxwell_forces(v[system.maxwell_slice]),
     )
     return rec
@@ -602,6 +643,15 @@ def _dataset(built, records, output_step):
     for key, value in exc.items():
         if key != "type":
             ds.attrs[f"excitation_{key}"] = value
+    growth = lateral_growth(t, data["wheelset_lateral"][1])
+    ds.attrs.update(
+        lateral_growth_rate=growth.rate,
+        lateral_growth_rate_units="s-1",
+        lateral_growth_window=growth.window,
+        lateral_growth_limit=GROWTH_RATE_LIMIT,
+        lateral_growth_amplitude=growth.amplitude,
+        lateral_instability=growth.message([f"wheelset {i}" for i in range(1, N_WHEELSETS + 1)]),
+    )
     ds.attrs.update(built.wheelset_mass_record)  # wheelset_rigid_body: source, both values
     ds.attrs["wheelset_mass_units"] = "kg; inertias kg m2; difference = vehicle - fe"
     return ds

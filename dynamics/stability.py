@@ -31,6 +31,7 @@ import scipy.optimize
 import xarray as xr
 
 from dynamics.excitation import HarmonicIrregularity
+from dynamics.integrate import integrate
 from dynamics.system import CoupledSystem
 from dynamics.track import RigidTrack
 from dynamics.vehicle import YAW_DAMPER_KEYS, Vehicle
@@ -377,3 +378,112 @@ def stability_dataset(values, nominal_radius, contact, geometry, speeds, *, gyro
         highest_speed_kmh=speeds[-1] * 3.6,
     )
     return ds
+
+
+#: Growth rate [s-1] of the lateral envelope above which a run is flagged as laterally unstable
+#: (e-fold in 1 s; the landed model's hunting grew at 2.7-6.9 s-1 at 380-500 km/h).
+GROWTH_RATE_LIMIT = 1.0
+MIN_GROWTH_WINDOW = 0.1  # s, shortest window judged by :func:`lateral_growth`
+
+
+@dataclass(frozen=True)
+class LateralGrowth:
+    """Result of :func:`lateral_growth`.
+
+    Attributes
+    ----------
+    rate : float [s-1], growth rate of the envelope over the window (nan: no motion)
+    window : float [s], length of the analysed end of the record
+    unstable : bool, ``rate > limit`` and the envelope growing from segment to segment
+    column : int, index of the fastest-growing column
+    amplitude : float [m], its envelope over the last segment
+    """
+
+    rate: float
+    window: float
+    unstable: bool
+    column: int
+    amplitude: float = np.nan
+
+    def message(self, names, limit=GROWTH_RATE_LIMIT):
+        """One sentence for the run's attributes."""
+        if not self.unstable:
+            return "none"
+        return (
+            f"lateral instability: the lateral envelope of {names[self.column]} grows at {self.rate:.3g} 1/s "
+            f"(limit {limit:g} 1/s) over the last {self.window:.3g} s of the run, to {self.amplitude:.3g} m"
+        )
+
+
+def lateral_growth(t, y, *, fraction=0.5, n_segments=3, limit=GROWTH_RATE_LIMIT, min_window=MIN_GROWTH_WINDOW):
+    """Exponential growth of lateral motion over the last ``fraction`` of a record.
+
+    The window is cut into ``n_segments`` equal segments of length ``h``; the envelope of each
+    column of ``y`` (times ``t`` [s], shape (time, column), e.g. the wheelsets' lateral
+    displacement [m]) in a segment is its largest ``|y - median|`` (over the record), and the
+    growth rate ``ln(m_last / m_first) / ((n_segments - 1) h)``: exact for an exponentially growing
+    or decaying oscillation whose period is shorter than ``h`` (a sixth of the record by
+    default). The run is unstable when the fastest rate exceeds ``limit`` [s-1] and the envelope
+    grows from each segment to the next, so that a stationary forced response is not flagged,
+    over a window of at least ``min_window`` [s] (a shorter one cannot tell a forced transient
+    from an instability: its rate is reported, not flagged). The rate is that of the motion
+    whatever its size: growth of round-off-level motion on a perfect track is an instability too.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float).reshape(t.size, -1)
+    start = t[-1] - fraction * (t[-1] - t[0])
+    h = (t[-1] - start) / n_segments
+    segment = np.minimum(((t - start) // h).astype(int), n_segments - 1)
+    deviation = np.abs(y - np.median(y, axis=0))
+    envelope = np.array([deviation[segment == k].max(axis=0) for k in range(n_segments)])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rates = np.log(envelope[-1] / envelope[0]) / ((n_segments - 1) * h)
+    rates[~np.all(envelope > 0, axis=0)] = np.nan
+    if np.all(np.isnan(rates)):
+        return LateralGrowth(np.nan, float(t[-1] - start), False, 0)
+    j = int(np.nanargmax(rates))
+    growing = bool(np.all(np.diff(envelope[:, j]) > 0))
+    flagged = rates[j] > limit and growing and t[-1] - start >= min_window
+    return LateralGrowth(float(rates[j]), float(t[-1] - start), bool(flagged), j, float(envelope[-1, j]))
+
+
+def offset_response(vehicle, contact, geometry, speed, offset, duration, dt, *, gyroscopic="rigid", stride=10):
+    """Lateral wheelset motion of the nonlinear model on a rigid, perfect track after an offset.
+
+    Every wheelset starts ``offset`` [m] to the left of its steady centred position; Zhai's
+    method (:func:`dynamics.integrate.integrate`) with step ``dt`` [s] over ``duration`` [s].
+
+    Returns
+    -------
+    t : ndarray [s], every ``stride``-th step
+    y : ndarray (time, wheelset) [m], lateral displacement of the four wheelsets
+    """
+    system = rigid_track_system(vehicle, contact, geometry, speed, gyroscopic=gyroscopic)
+    u0, v0, _ = system.static_equilibrium()
+    u0[system.wheelset_lateral_dofs] += offset
+    r = integrate(
+        system.acceleration,
+        u0,
+        v0,
+        (0.0, duration),
+        dt,
+        stride=stride,
+        save=("u",),
+        first_order=system.n_first_order,
+        omega_max=None,
+    )
+    return r.t, r.u[:, system.wheelset_lateral_dofs]
+
+
+def limit_cycle(t, y, *, tail=0.25, decay_ratio=0.1):
+    """``(amplitude, sustained)`` of a free response ``y`` (time, column) [m].
+
+    ``amplitude`` is the largest half peak-to-peak value of a column over the last ``tail`` of the
+    record (a steady offset does not count); the oscillation is sustained when that is at least
+    ``decay_ratio`` of the same measure over the record's second quarter.
+    """
+    y = np.asarray(y, dtype=float).reshape(len(t), -1)
+    n = len(t)
+    end = 0.5 * np.ptp(y[int((1 - tail) * n) :], axis=0).max()
+    early = 0.5 * np.ptp(y[n // 4 : n // 2], axis=0).max()
+    return float(end), bool(early > 0 and end >= decay_ratio * early)

@@ -274,6 +274,7 @@ class CoupledSystem:
         self.R = np.array(R)
         self._TR = np.concatenate([self.T, self.R], axis=1).reshape(N_WHEELS * 6, self.n_vehicle)
         self._right = self.side_index == 1
+        self.wheelset_lateral_dofs = [vehicle.dof(f"wheelset_{i + 1}.lateral") for i in range(N_WHEELSETS)]
 
     # ------------------------------------------------------------------ kinematics
     def positions(self, t):

@@ -344,3 +344,14 @@ def test_first_order_state_decays_at_its_rate_and_is_stable_below_tau():
 def test_first_order_count_is_checked():
     with pytest.raises(ValueError, match="first_order"):
         integrate(oscillator(OMEGA), [1.0], [0.0], (0.0, 1e-3), 1e-4, first_order=2)
+
+
+def test_per_dof_displacement_bound():
+    # a drifting cyclic coordinate (u1 = t) is exempt with an infinite bound; a bounded one is reported
+    def acc(t, u, v):
+        return np.array([-(OMEGA**2) * u[0], 0.0])
+
+    r = integrate(acc, [1.0, 0.0], [0.0, 1.0], (0.0, 2.0), 1e-4, max_displacement=[1.5, np.inf])
+    assert r.u[-1, 1] == pytest.approx(2.0)
+    with pytest.raises(NumericalInstabilityError, match="'dof 1'.*bound 1.5"):
+        integrate(acc, [1.0, 0.0], [0.0, 1.0], (0.0, 2.0), 1e-4, max_displacement=[np.inf, 1.5])

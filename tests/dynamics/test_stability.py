@@ -130,3 +130,21 @@ def test_yaw_dampers_raise_the_critical_speed(model):
 def test_bad_speed_list_refused(speeds, error):
     with pytest.raises(ValueError, match=f"stability.speeds_kmh.*{error}"):
         stability.check_speeds(speeds)
+
+
+def test_lateral_growth_detector():
+    # An exponentially growing oscillation at 6.9 1/s (the landed model's hunting at 500 km/h)
+    # is flagged with its rate (to 1e-3: periods shorter than the segments, the record median as
+    # the centre line); a decaying one and a stationary random response (a forced run on an
+    # irregular track) are not.
+    t = np.arange(0.0, 1.0, 2.5e-4)
+    rng = np.random.default_rng(5)
+    hunting = 1e-13 * np.exp(6.9 * t) * np.sin(2 * np.pi * 6.0 * t)
+    decaying = 1e-3 * np.exp(-1.6 * t) * np.sin(2 * np.pi * 5.0 * t)
+    forced = 1e-4 * rng.standard_normal(t.size)
+    g = stability.lateral_growth(t, np.column_stack([decaying, hunting, forced]))
+    assert g.unstable and g.column == 1
+    assert g.rate == pytest.approx(6.9, rel=1e-3)
+    assert "lateral instability" in g.message(["wheelset 1", "wheelset 2", "wheelset 3"])
+    for y in (decaying, forced, np.zeros_like(t)):
+        assert not stability.lateral_growth(t, y[:, None]).unstable

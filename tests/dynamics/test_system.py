@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from dynamics.simulate import CaseError, build, run
+from dynamics.simulate import CaseError, ContactTableExit, _contact_exit_message, build, run
 from dynamics.vehicle import GRAVITY
 from parameters import ParameterError, load_parameter_set
 from tests.shipped import build_inputs, parameter_path
@@ -65,6 +65,15 @@ def test_vehicle_stays_at_rest_on_a_perfect_track(inputs):
     assert dominant_frequency(force, float(ds.time[1] - ds.time[0])) == pytest.approx(built.speed / d, abs=1.0)
     drift = ds.carbody_vertical.values
     assert abs(drift[-1] - drift[0]) < 1e-5  # m over 0.2 s
+    # the run records its gyroscopic model and growth detector
+    assert ds.attrs["gyroscopic"] == "rigid" and ds.attrs["yaw_dampers"] == 4
+    # (round-off-level lateral motion: the detector's rate is recorded whatever its amplitude)
+    assert ds.attrs["lateral_growth_amplitude"] < 1e-9 and isinstance(ds.attrs["lateral_instability"], str)
+    # only the pitch of frames and carbody moves the damper ends longitudinally (their height
+    # differs from the bodies' centres): the same small force left and right, no yaw moment
+    force = ds.yaw_damper_force.values
+    assert np.abs(force).max() < 10.0  # N
+    np.testing.assert_allclose(force[:, 0], force[:, 1], atol=1e-6)
 
 
 def dominant_frequency(signal, dt):
@@ -100,6 +109,46 @@ def test_time_step_above_the_stability_bound_is_refused(inputs):
     # the friction limit (measured: +-2.4e-3 at 200 km/h)
     with pytest.raises(ValueError, match="creep-damping stability bound"):
         build("unstable", {**case, "time_step": 2.5e-5}, settings, **inputs)
+
+
+def test_leaving_the_contact_table_names_wheelset_time_and_displacement(inputs):
+    # A 30 mm lateral (alignment) step of both rails 45 m into the section, reached by the front
+    # wheelset after 0.06 s: the wheelsets cannot follow and leave the +-12 mm contact table;
+    # the error names the wheelset, the time and its lateral displacement. No exponential growth
+    # preceded it, so it does not say "lateral instability".
+    case, settings = short_case(300.0, 0.2, lead_in=0.02)
+    case["excitation"] = {
+        "type": "harmonic",
+        "wavelength": 4.0,
+        "amplitude": 0.03,
+        "direction": "lateral",
+        "lead_in": 45.0,
+    }
+    built = build("step", case, settings, **inputs)
+    with pytest.raises(
+        ContactTableExit, match=r"wheelset \d left the contact table at t = [\d.]+ s with a lateral"
+    ) as error:
+        run(built, settings)
+    assert "lateral instability" not in str(error.value)
+
+
+def test_contact_exit_after_growth_says_lateral_instability():
+    # The message of a run whose lateral envelope grew exponentially before it left the table.
+    t = np.arange(0.0, 1.0, 2.5e-4)
+    y = 1e-6 * np.exp(6.9 * t) * np.sin(2 * np.pi * 6.0 * t)
+    records = [{"time": ti, "vehicle_lateral": np.array([yi, 0.5 * yi, 0.0, 0.0])} for ti, yi in zip(t, y)]
+    failure = {"t": 1.0, "y": np.array([0.0121, 0.006, 0.0, 0.0])}
+    message = _contact_exit_message(failure, records, ValueError("relative lateral position outside"))
+    assert message.startswith("lateral instability: wheelset 1 left the contact table at t = 1 s")
+    assert "12.1 mm" in message and "grows at 6.9 1/s" in message
+
+
+def test_gyroscopic_option_the_model_lacks_is_refused(inputs):
+    case, settings = short_case(300.0, 0.01)
+    with pytest.raises(CaseError, match="rigid_and_elastic.*not implemented"):
+        build("bad", case, {**settings, "gyroscopic": "rigid_and_elastic"}, **inputs)
+    with pytest.raises(CaseError, match="dynamics.gyroscopic"):
+        build("bad", case, {**settings, "gyroscopic": "eulerian"}, **inputs)
 
 
 def test_bad_cases_name_the_key(inputs):
