@@ -18,6 +18,11 @@ stiffness: a mode of a few hundred Hz) or ``bogie hunting`` (frames and wheelset
 speed is the lowest speed at which the least-damped lateral mode's damping ratio falls to zero
 (bracketed on the speed list, then located by Brent's method).
 
+The tangent holds for motion that stays within the contact geometry's first jump of the contact
+point: for the S1002/UIC60 1:40 pair of the pipeline about 0.25 mm (equivalent conicity 0.11
+at 0.2 mm amplitude, 0.78 at 0.3 mm, 0.19 at 3 mm); larger motion is the nonlinear model's
+(:func:`offset_response`, ``benchmarks/bench_stability.py``).
+
 References
 ----------
 Wickens (2003), Fundamentals of Rail Vehicle Dynamics, chapters 2-4 (linear hunting stability);

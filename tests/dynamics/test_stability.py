@@ -148,3 +148,14 @@ def test_lateral_growth_detector():
     assert "lateral instability" in g.message(["wheelset 1", "wheelset 2", "wheelset 3"])
     for y in (decaying, forced, np.zeros_like(t)):
         assert not stability.lateral_growth(t, y[:, None]).unstable
+
+
+def test_limit_cycle_measure():
+    # half peak-to-peak over the last quarter: a steady offset does not count, a decaying
+    # oscillation is not sustained, a constant one is, with its amplitude
+    t = np.linspace(0.0, 4.0, 4001)
+    steady = 2e-3 + 1e-4 * np.sin(2 * np.pi * 5.0 * t)
+    decaying = 3e-3 * np.exp(-3.0 * t) * np.sin(2 * np.pi * 5.0 * t)
+    amplitude, sustained = stability.limit_cycle(t, steady[:, None])
+    assert sustained and amplitude == pytest.approx(1e-4, rel=1e-3)
+    assert not stability.limit_cycle(t, decaying[:, None])[1]

@@ -186,3 +186,19 @@ def test_missing_parameter_names_file_and_key(inputs, tmp_path, name, key):
                 ),
             },
         )
+
+
+@pytest.mark.slow
+def test_four_seconds_at_500_kmh_complete_with_bounded_lateral_motion(inputs):
+    # Issue 12: the landed model (no yaw dampers) left the contact table 2 min into a 4 s run at
+    # 500 km/h. With the yaw dampers and gyroscopic terms a run from a 1 mm lateral offset of
+    # every wheelset on a perfect track completes, its lateral motion inside the contact table
+    # (+-12 mm) and the run's growth detector recorded.
+    case, settings = short_case(500.0, 4.0, amplitude=1e-12)
+    built = build("offset", case, settings, **inputs)
+    for i in range(1, 5):
+        built.u0[built.vehicle.dof(f"wheelset_{i}.lateral")] += 1e-3
+    ds = run(built, settings)
+    assert float(ds.time[-1]) == pytest.approx(settings["lead_in"] + 4.0, abs=1e-3)
+    assert float(np.abs(ds.wheelset_lateral).max()) < settings["contact_table"]["lateral_half_range"]
+    assert np.isfinite(ds.attrs["lateral_growth_rate"])

@@ -1,0 +1,92 @@
+"""Critical speeds of the configured vehicle: linear (eigenvalues) and nonlinear (offset runs).
+
+Run from the repository root: ``python benchmarks/bench_stability.py [speed_kmh ...]``. Rigid
+wheelsets on a rigid, perfect track. Linear: the critical speed of the vehicle as configured
+and without its yaw dampers and/or gyroscopic terms (:func:`dynamics.stability.critical_speed`).
+Nonlinear: every wheelset released 3 mm off centre (:func:`dynamics.stability.offset_response`,
+4 s, dt = 1e-4 s) at each speed, with the yaw dampers' blow-off and with linear dampers; the
+half peak-to-peak lateral amplitude over the last second and whether the oscillation is
+sustained (:func:`dynamics.stability.limit_cycle`). The lowest speed with a sustained
+oscillation is the nonlinear critical speed of the list. Prints the wall time.
+"""
+
+import sys
+import time
+
+import numpy as np
+from configured import CONFIG, REPOSITORY, parameter_path
+
+from dynamics import stability
+from dynamics.contact.geometry import equivalent_conicity, rigid_wheelset_contact
+from dynamics.contact.model import centred_contact
+from dynamics.contact.profiles import load_profile
+from dynamics.system import RailGeometry
+from dynamics.vehicle import Vehicle
+from parameters import load_parameter_set
+
+OFFSET = 3.0e-3  # m
+DURATION, TIME_STEP = 4.0, 1.0e-4  # s
+DEFAULT_SPEEDS = (200, 250, 300, 350, 400, 450, 500, 550)  # km/h
+
+
+def main(speeds_kmh):
+    start = time.perf_counter()
+    p = {k: load_parameter_set(parameter_path(k)) for k in ("vehicle", "contact", "wheelset", "track")}
+    c, values = p["contact"], dict(p["vehicle"].values)
+    wheel = load_profile(REPOSITORY / CONFIG["profiles"]["wheel"])
+    rail = load_profile(REPOSITORY / CONFIG["profiles"]["rail"])
+    ct = CONFIG["dynamics"]["contact_table"]
+    r0, b0 = c["nominal_rolling_radius"], p["wheelset"]["rolling_circle_y"]
+    contact, eta0, (rail_y, rail_z) = centred_contact(
+        wheel,
+        rail,
+        c,
+        rolling_circle_y=b0,
+        lateral_half_range=ct["lateral_half_range"],
+        roll_half_range=ct["roll_half_range"],
+        n_lateral=ct["n_lateral"],
+        n_roll=ct["n_roll"],
+    )
+    geometry = RailGeometry(rail_y, rail_z, b0, r0, p["track"]["rail_centroid_below_head"])
+    y = np.linspace(-0.01, 0.01, 2001)
+    pair = rigid_wheelset_contact(
+        wheel,
+        rail,
+        y,
+        nominal_radius=r0,
+        back_to_back=c["back_to_back"],
+        gauge=c["gauge"],
+        gauge_height=c["gauge_height"],
+        rail_cant=c["rail_cant"],
+    )
+    amplitudes = np.array([0.1, 0.2, 0.3, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]) * 1e-3
+    lam = equivalent_conicity(y, pair.rolling_radius_difference.values, amplitudes)
+    print(f"tangent conicity at the centred position: {stability.centred_conicity(contact, eta0):.3f}")
+    print("equivalent conicity: " + ", ".join(f"{a * 1e3:g} mm {v:.3f}" for a, v in zip(amplitudes, lam)))
+
+    ds = stability.stability_dataset(
+        values, r0, contact, geometry, np.arange(50.0, 1201.0, 50.0) / 3.6, gyroscopic=CONFIG["dynamics"]["gyroscopic"]
+    )
+    for variant in ds.variant.values:
+        row = ds.sel(variant=variant)
+        print(
+            f"linear, {variant}: {float(row.critical_speed) * 3.6:.0f} km/h, "
+            f"{row.critical_mode_kind.values} at {float(row.critical_frequency):.2f} Hz"
+        )
+
+    linear_damper = {**values, "yaw_damper_blowoff_force": 1.0e9}
+    for label, vehicle_values in (("with blow-off", values), ("linear yaw dampers", linear_damper)):
+        vehicle = Vehicle(vehicle_values, r0)
+        lowest = None
+        for kmh in speeds_kmh:
+            t, yw = stability.offset_response(vehicle, contact, geometry, kmh / 3.6, OFFSET, DURATION, TIME_STEP)
+            amplitude, sustained = stability.limit_cycle(t, yw)
+            print(f"nonlinear, {label}, {kmh:g} km/h: amplitude {amplitude * 1e3:.3g} mm, sustained {sustained}")
+            if sustained and lowest is None:
+                lowest = kmh
+        print(f"nonlinear critical speed ({label}, 3 mm offset, of the list): {lowest} km/h")
+    print(f"wall time: {time.perf_counter() - start:.1f} s")
+
+
+if __name__ == "__main__":
+    main([float(s) for s in sys.argv[1:]] or DEFAULT_SPEEDS)
