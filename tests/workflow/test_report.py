@@ -378,3 +378,21 @@ def test_report_case_not_analysed_is_named(tmp_path, report):
     results, tree, _, _ = report
     with pytest.raises(ValueError, match=r"config report.*harmonic_v999"):
         make_report(tmp_path, tree, resonance_cases=["harmonic_v999"])
+
+
+def test_stability_section_warns_for_each_flagged_run(tmp_path):
+    # a flagged run gets its warning, a clean one is counted, one written before the detector is named
+    attrs = {
+        "a": {"lateral_instability": "lateral instability: the lateral envelope of wheelset 1 grows at 6.9 1/s"},
+        "b": {"lateral_instability": "none"},
+        "c": {},
+    }
+    runs = {}
+    for case, a in attrs.items():
+        path = tmp_path / f"{case}.nc"
+        xr.Dataset(attrs=a).to_netcdf(path)
+        runs[case] = {"rigid": str(path)}
+    text = "\n".join(build_report.stability_section(runs))
+    assert "**warning**, a/rigid: lateral instability: the lateral envelope of wheelset 1 grows at 6.9 1/s" in text
+    assert "1 of 2 runs with the growth detector: no exponential growth" in text
+    assert "no growth detector in the runs c/rigid" in text

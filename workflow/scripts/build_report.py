@@ -399,6 +399,27 @@ def figure_section(figures, report_dir):
     return lines
 
 
+def stability_section(runs):
+    """Lines on the lateral growth detector of every run (dynamics.stability.lateral_growth), a
+    warning first for each run it flagged; runs written before the detector say so."""
+    flagged, recorded, older = [], 0, []
+    for case, models in runs.items():
+        for model, path in models.items():
+            with xr.open_dataset(path) as ds:
+                attrs = dict(ds.attrs)
+            if "lateral_instability" not in attrs:
+                older.append(f"{case}/{model}")
+                continue
+            recorded += 1
+            if attrs["lateral_instability"] != "none":
+                flagged.append(f"- **warning**, {case}/{model}: {attrs['lateral_instability']}")
+    lines = ["## Lateral stability of the runs", "", *flagged]
+    lines.append(f"- {recorded - len(flagged)} of {recorded} runs with the growth detector: no exponential growth")
+    if older:
+        lines.append(f"- no growth detector in the runs {', '.join(older)} (written before it was added)")
+    return [*lines, ""]
+
+
 def build(inputs, runs, settings, config, figures, parameters, report_dir):
     """Markdown text of the report."""
     with xr.open_dataset(inputs["harmonic"]) as ds:
@@ -447,6 +468,7 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
         "",
         *statement_table(rows),
         "",
+        *stability_section(runs),
         "## Figures",
         "",
         *figure_section(figures, report_dir),
