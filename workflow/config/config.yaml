@@ -152,6 +152,14 @@ cases:
     time_step: 2.5e-5
     duration: 2.0
     excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296}
+  # independent roughness on the two rails (issue 12): an asymmetric excitation that shows any
+  # lateral instability at once; not one of the study's cases (no analysis or report row)
+  white_noise_independent_v300:
+    speed_kmh: 300.0
+    wheelset_mass: vehicle
+    time_step: 1.5625e-5
+    duration: 2.0
+    excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296, rails: independent}
 
 # Speed sweep (figure 13, rules analyse_sweep and plot_fig13_resonance_sweep): one rigid and one
 # elastic run per speed, named sweep_v{speed} (e.g. sweep_v230), built by simulate_coupled like
