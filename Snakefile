@@ -25,6 +25,7 @@ include: "workflow/rules/fem.smk"
 include: "workflow/rules/contact.smk"
 include: "workflow/rules/track.smk"
 include: "workflow/rules/dynamics.smk"
+include: "workflow/rules/stability.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/report.smk"
@@ -62,6 +63,8 @@ rule all:
         "results/analysis/sweep.nc",
         "results/figures/fig13_resonance_sweep.png",
         *(["results/analysis/wheelset_sensitivity.nc"] if SENSITIVITY_CASES else []),
+        "results/stability/eigen.nc",
+        "results/figures/stability_root_locus.png",
         "results/report.md",
         "results/report.html",
         "results/README.md",

@@ -25,9 +25,10 @@ from scipy.interpolate import CubicSpline
 from dynamics.contact.model import centred_contact, contact_tangent_stiffness
 from dynamics.excitation import SampledIrregularity, excitation_from_config
 from dynamics.integrate import check_time_step, integrate
+from dynamics.stability import GROWTH_RATE_LIMIT, lateral_growth
 from dynamics.system import SIDE_SIGN, CoupledSystem, RailGeometry
 from dynamics.track import Track, n_sleepers_for_length, required_length
-from dynamics.vehicle import N_WHEELSETS, Vehicle
+from dynamics.vehicle import GYROSCOPIC_OPTIONS, N_WHEELSETS, Vehicle
 from dynamics.wheelset import ElasticWheelset, RigidWheelset
 
 KMH = 1.0 / 3.6  # m s-1 per km/h
@@ -35,6 +36,11 @@ KMH = 1.0 / 3.6  # m s-1 per km/h
 
 class CaseError(ValueError):
     """A simulation case or setting that cannot be run, naming the key and what is expected."""
+
+
+class ContactTableExit(RuntimeError):
+    """A run whose wheel left the contact table: names the wheelset, its lateral displacement and
+    the time, and says "lateral instability" when the growth detector fired on the run so far."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -338,6 +344,14 @@ def build(
     factor = float(settings.get("floor_frequency_factor", FLOOR_FREQUENCY_FACTOR)) if variant["stiff"] else 1.0
     if not (np.isfinite(factor) and factor >= 1.0):
         raise CaseError(f"dynamics.floor_frequency_factor = {factor!r}: expected a number >= 1")
+    gyroscopic = settings.get("gyroscopic", "rigid")
+    if gyroscopic not in GYROSCOPIC_OPTIONS:
+        raise CaseError(f"dynamics.gyroscopic: expected one of {list(GYROSCOPIC_OPTIONS)}, got {gyroscopic!r}")
+    if gyroscopic == "rigid_and_elastic":
+        raise CaseError(
+            "dynamics.gyroscopic: 'rigid_and_elastic' (gyroscopic matrix of the elastic bending modes) is not "
+            "implemented in this model; use 'rigid' (rigid-body roll/yaw coupling of the wheelsets) or 'none'"
+        )
     vehicle_values, mass_record = wheelset_rigid_body(case_name, case, settings, vehicle_values, wheelset_modes)
     speed = case_speed(case_name, case)
     duration = _positive(case_name, "duration", case.get("duration"))
@@ -432,7 +446,15 @@ def build(
     geometry = RailGeometry(rail_y, rail_z, b0, r0, track_values["rail_centroid_below_head"])
     compliance = track.residual_vertical_compliance() if settings.get("residual_compliance", True) else None
     system = CoupledSystem(
-        vehicle, track, contact, excitation, geometry, speed=speed, start=start, compliance=compliance
+        vehicle,
+        track,
+        contact,
+        excitation,
+        geometry,
+        speed=speed,
+        start=start,
+        compliance=compliance,
+        gyroscopic=gyroscopic,
     )
     u0, v0, wheel_load = system.static_equilibrium()
 
@@ -456,6 +478,15 @@ def build(
             f"1 / gamma = {1.0 / gamma:.3g} s of Zhai's method (creep damping f22 / V = "
             f"{np.max(static.f22) / speed:.3g} N s/m on the rail head's {head_mass:.3g} kg "
             f"at {speed:.2f} m/s); set the case's time_step <= {1.0 / gamma:.3g} s"
+        )
+
+    # the yaw dampers' series-spring deflections relax at k_s / c under the same AB2 update
+    maxwell_bound = vehicle.maxwell_time_step_bound()
+    if dt >= maxwell_bound:
+        raise ValueError(
+            f"case '{case_name}': time step dt = {dt:g} s is above the yaw-damper stability bound "
+            f"c / k_s = {maxwell_bound:.3g} s of Zhai's method (Maxwell element relaxation); set the "
+            f"case's time_step < {maxwell_bound:.3g} s"
         )
 
     return BuiltCase(
@@ -491,31 +522,65 @@ def run(built, settings, *, progress=False):
         if t >= n_lead * dt - 0.5 * dt:
             records.append(_record(system, t, u, v))
 
-    names = system.vehicle.dof_names + [f"track.{i}" for i in range(system.track.n_dof)]
-    acceleration = system.acceleration
-    if built.frozen.size:  # quasi-static model: the held DOFs keep u0 (zero velocity, no acceleration)
-        frozen = built.frozen
+    failure = {}
+    frozen = built.frozen  # quasi-static model: the held DOFs keep u0 (zero velocity, no acceleration)
 
-        def acceleration(t, u, v):
+    def acceleration(t, u, v):
+        try:
             a = system.acceleration(t, u, v)
+        except ValueError as exc:
+            if "contact table" not in str(exc):
+                raise
+            failure.update(t=t, y=u[system.wheelset_lateral_dofs].copy())
+            raise ContactTableExit(str(exc)) from exc
+        if frozen.size:
             a[frozen] = 0.0
-            return a
+        return a
 
-    integrate(
-        acceleration,
-        built.u0,
-        built.v0,
-        (0.0, n_total * dt),
-        dt,
-        stride=stride,
-        save=(),
-        callback=store,
-        dof_names=names,
-        max_displacement=1.0,
-        omega_max=built.omega_max,
-        progress=progress,
+    names = (
+        system.vehicle.dof_names
+        + [f"track.{i}" for i in range(system.track.n_dof)]
+        + [f"{e.name}.deflection" for e in system.vehicle.yaw_dampers]
     )
+    # 1 m or rad bounds a runaway; the spin-perturbation angles are cyclic and drift freely
+    # wherever the mean rolling radius differs from r0 (a wheelset off centre, hunting)
+    bound = np.where([name.endswith(".spin") for name in names], np.inf, 1.0)
+    try:
+        integrate(
+            acceleration,
+            built.u0,
+            built.v0,
+            (0.0, n_total * dt),
+            dt,
+            stride=stride,
+            save=(),
+            callback=store,
+            dof_names=names,
+            max_displacement=bound,
+            omega_max=built.omega_max,
+            progress=progress,
+            first_order=system.n_first_order,
+        )
+    except ContactTableExit as exc:
+        raise ContactTableExit(_contact_exit_message(failure, records, exc)) from exc.__cause__
     return _dataset(built, records, stride * dt)
+
+
+def _contact_exit_message(failure, records, exc):
+    """What :class:`ContactTableExit` says: the wheelset furthest off centre, the time, the growth."""
+    y = failure["y"]
+    k = int(np.argmax(np.abs(y)))
+    message = (
+        f"wheelset {k + 1} left the contact table at t = {failure['t']:.6g} s with a lateral displacement "
+        f"of {y[k] * 1e3:.3g} mm ({exc})"
+    )
+    if len(records) >= 6:
+        t = np.array([r["time"] for r in records])
+        growth = lateral_growth(t, np.array([r["vehicle_lateral"] for r in records]))
+        if growth.unstable:
+            return f"lateral instability: {message}; {growth.message([f'wheelset {i}' for i in range(1, 5)])}"
+        return f"{message}; no exponential growth of the lateral motion detected before (rate {growth.rate:.3g} 1/s)"
+    return message
 
 
 def _record(system, t, u, v):
@@ -542,6 +607,8 @@ def _record(system, t, u, v):
         wheel_yaw=c.wheel_rotation[:, 2],
         irregularity=c.irregularity_vertical,
         vehicle=uv.copy(),
+        vehicle_lateral=uv[system.wheelset_lateral_dofs],
+        yaw_damper_force=system.vehicle.maxwell_forces(v[system.maxwell_slice]),
     )
     return rec
 
@@ -604,6 +671,16 @@ def _dataset(built, records, output_step):
             q[:, cols],
             {"units": units_of[dof], "long_name": f"wheelset {dof} displacement (rigid-body DOF)"},
         )
+    if veh.n_maxwell:
+        coords["yaw_damper"] = ("yaw_damper", [e.name for e in veh.yaw_dampers], {"long_name": "yaw damper"})
+        data["yaw_damper_force"] = (
+            ("time", "yaw_damper"),
+            np.array([r["yaw_damper_force"] for r in records]),
+            {
+                "units": "N",
+                "long_name": "yaw damper force (Maxwell element), positive with the frame end ahead of the carbody end",
+            },
+        )
     if WHEELSET_MODELS[built.model]["elastic"]:
         ws = veh.wheelsets[0]
         modes = list(ws.dof_names[5:])
@@ -644,10 +721,21 @@ def _dataset(built, records, output_step):
         track_sleepers=built.track.n_sleepers,
         track_modes_per_field=built.track.n_modes,
         static_wheel_load=float(np.mean(built.wheel_load)),
+        gyroscopic=system.gyroscopic,
+        yaw_dampers=veh.n_maxwell,
     )
     for key, value in exc.items():
         if key != "type":
             ds.attrs[f"excitation_{key}"] = value
+    growth = lateral_growth(t, data["wheelset_lateral"][1])
+    ds.attrs.update(
+        lateral_growth_rate=growth.rate,
+        lateral_growth_rate_units="s-1",
+        lateral_growth_window=growth.window,
+        lateral_growth_limit=GROWTH_RATE_LIMIT,
+        lateral_growth_amplitude=growth.amplitude,
+        lateral_instability=growth.message([f"wheelset {i}" for i in range(1, N_WHEELSETS + 1)]),
+    )
     ds.attrs.update(built.wheelset_mass_record)  # wheelset_rigid_body: source, both values
     ds.attrs["wheelset_mass_units"] = "kg; inertias kg m2; difference = vehicle - fe"
     return ds

@@ -452,3 +452,21 @@ def test_sensitivity_section_compares_the_two_wheelsets(tmp_path, report):
     assert float(cells[2].split()[0]) == pytest.approx(1800.0 / 300.0, rel=5e-3)
     cells = row(text, f"{SENSITIVITY_BENDING:.1f} Hz wheelset: DIFF amplitude, harmonic_v400 over harmonic_v200")
     assert float(cells[2].split()[0]) == pytest.approx(2400.0 / 300.0, rel=5e-3)
+
+
+def test_stability_section_warns_for_each_flagged_run(tmp_path):
+    # a flagged run gets its warning, a clean one is counted, one written before the detector is named
+    attrs = {
+        "a": {"lateral_instability": "lateral instability: the lateral envelope of wheelset 1 grows at 6.9 1/s"},
+        "b": {"lateral_instability": "none"},
+        "c": {},
+    }
+    runs = {}
+    for case, a in attrs.items():
+        path = tmp_path / f"{case}.nc"
+        xr.Dataset(attrs=a).to_netcdf(path)
+        runs[case] = {"rigid": str(path)}
+    text = "\n".join(build_report.stability_section(runs))
+    assert "**warning**, a/rigid: lateral instability: the lateral envelope of wheelset 1 grows at 6.9 1/s" in text
+    assert "1 of 2 runs with the growth detector: no exponential growth" in text
+    assert "no growth detector in the runs c/rigid" in text

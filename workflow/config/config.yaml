@@ -77,6 +77,10 @@ dynamics:
   # difference is the numerical floor of DIFF_dyn = EW - EW-qs. 100: omega dt = 1.84 at 117 Hz and
   # 25 us, inside the bound 2 of Zhai's method (spectral radius 0.89 at 2 % modal damping)
   floor_frequency_factor: 100.0
+  # gyroscopic moments of the spinning wheelsets (I_y V / r0 coupling roll and yaw; Zhai 2009):
+  # rigid (the rigid-body terms, for rigid and elastic wheelsets alike) or none; recorded in each
+  # run's attributes. rigid_and_elastic (the elastic modes' gyroscopic matrix) is not implemented
+  gyroscopic: rigid
   # largest relative difference between the vehicle set's wheelset_mass and the FE wheelset's
   # rigid_body_mass for a case that takes the mass from the FE dataset (its default); a case with
   # wheelset_mass: vehicle keeps the vehicle set's values and records both
@@ -158,6 +162,14 @@ cases:
     time_step: 2.5e-5
     duration: 2.0
     excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296}
+  # independent roughness on the two rails (issue 12): an asymmetric excitation that shows any
+  # lateral instability at once; not one of the study's cases (no analysis or report row)
+  white_noise_independent_v300:
+    speed_kmh: 300.0
+    wheelset_mass: vehicle
+    time_step: 1.5625e-5
+    duration: 2.0
+    excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296, rails: independent}
 
 # Speed sweep (figure 13, rules analyse_sweep and plot_fig13_resonance_sweep): one rigid and one
 # elastic run per speed, named sweep_v{speed} (e.g. sweep_v230), built by simulate_coupled like
@@ -172,6 +184,13 @@ sweep:
   excitation: {type: harmonic, wavelength: 1.18, amplitude: 5.0e-5}
   wheelset_mass: vehicle      # as the study's cases
   resonance_case: resonance_v500
+
+# Linear stability (rule compute_stability): eigenvalues of the vehicle with rigid wheelsets on a
+# rigid, perfect track, linearised about steady centred rolling, at each speed (km/h, strictly
+# increasing); the critical speed is located between the first two speeds that bracket it.
+stability:
+  speeds_kmh: [50, 100, 150, 200, 250, 300, 350, 400, 450, 500, 550, 600, 650, 700, 750, 800, 850, 900,
+               950, 1000, 1050, 1100, 1150, 1200]
 
 # Analysis of the runs (RW rigid, EW elastic wheelset; DIFF = EW - RW) and the study's figures.
 # Case names must be simulation cases above.

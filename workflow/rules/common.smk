@@ -289,6 +289,7 @@ def result_datasets(wildcards):
     datasets, every coupled run (with use_archive the archived copies, of the runs archived) and
     the analysis datasets."""
     runs = expand("results/dynamics/{case}/{model}.nc", case=[*config["cases"], *sweep_cases()], model=["rigid", "elastic"])
+    runs += [run for run in [*DECOMPOSITION_RUNS, *VARIANT_RUNS] if run not in runs]
     if use_archive():
         runs = [run for run in runs if f"{ARCHIVE}/{run.removeprefix('results/')}" in archive_manifest()]
     return {
@@ -296,5 +297,12 @@ def result_datasets(wildcards):
             ["results/fem/wheelset_modes.nc", "results/fem/track_modes.nc", "results/contact/geometry.nc", "results/track/receptance.nc"]
         ),
         "runs": stage_input(runs),
-        "analysis": ["results/analysis/harmonic.nc", "results/analysis/white_noise.nc", "results/analysis/sweep.nc"],
+        "analysis": [
+            "results/analysis/harmonic.nc",
+            "results/analysis/white_noise.nc",
+            "results/analysis/sweep.nc",
+            *(["results/analysis/decomposition.nc"] if DECOMPOSITION else []),
+            *(["results/analysis/variants.nc"] if VARIANTS else []),
+            *(["results/analysis/wheelset_sensitivity.nc"] if SENSITIVITY_CASES else []),
+        ],
     }

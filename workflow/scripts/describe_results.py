@@ -16,7 +16,9 @@ import xarray as xr
 from pipeline.io import write_text
 from pipeline.rule import rule_errors_logged
 
-RUN = re.compile(r"dynamics/(?P<case>[^/]+)/(?P<model>rigid|elastic)\.nc$")
+RUN = re.compile(r"dynamics/(?P<case>[^/]+)/(?P<model>rigid|elastic|elastic_qs|elastic_stiff|elastic_stiff_qs)\.nc$")
+MODELS = ("rigid", "elastic", "elastic_qs", "elastic_stiff", "elastic_stiff_qs")
+"""Wheelset models of the runs, in the order listed (dynamics.simulate.WHEELSET_MODELS)."""
 
 
 def writing_rules(ds):
@@ -97,9 +99,9 @@ def describe(stages, runs, analysis, figures, results):
     for path in runs:
         match = RUN.search(Path(path).as_posix())
         if match is None:
-            raise ValueError(f"{path}: not a coupled run (expected dynamics/<case>/<rigid|elastic>.nc)")
+            raise ValueError(f"{path}: not a coupled run (expected dynamics/<case>/<model>.nc, model one of {MODELS})")
         by_model.setdefault(match["model"], []).append((match["case"], path))
-    for model in ("rigid", "elastic"):
+    for model in MODELS:
         if model in by_model:
             first = by_model[model][0][1]
             heading = f"`{relative_to(Path(first).parent.parent, results)}/<case>/{model}.nc`"

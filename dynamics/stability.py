@@ -1,0 +1,494 @@
+"""Linear stability of the vehicle on a rigid, perfect track: eigenvalues against speed, critical speed.
+
+The coupled model of :mod:`dynamics.system` (rigid wheelsets, rails rigid and immovable, no
+irregularity) is linearised about its steady centred rolling (:meth:`CoupledSystem.static_equilibrium`)
+by central differences of its acceleration function, so the linear model is the time-domain
+model's own tangent: contact geometry at the centred position (rolling-radius difference and
+contact-angle slopes of the tabulated profile pair, i.e. the tangent conicity there, and the
+gravitational stiffness), Kalker's creep coefficients of the static loads (Shen-Hedrick-Elkins
+at the steady spin creepage), suspension, yaw dampers (Maxwell states) and gyroscopic terms. With
+the state ``x = (q, q_dot, e)`` (displacements, velocities, Maxwell series-spring deflections),
+``x_dot = A x`` and each eigenvalue ``s = -zeta omega_n + i omega_d`` is a mode of frequency
+``omega_d / 2 pi`` and damping ratio ``zeta = -Re(s) / |s|``.
+
+A mode is lateral when more than half of its kinetic energy ``sum_j m_j |q_j|^2`` lies in the
+lateral, roll and yaw DOFs; it is named after what carries most of that energy: ``carbody
+hunting`` (the carbody), ``wheelset roll`` (the wheelsets' roll, on the vertical contact
+stiffness: a mode of a few hundred Hz) or ``bogie hunting`` (frames and wheelsets otherwise). The linear critical
+speed is the lowest speed at which the least-damped lateral mode's damping ratio falls to zero
+(bracketed on the speed list, then located by Brent's method).
+
+The tangent holds for motion that stays within the contact geometry's first jump of the contact
+point: for the S1002/UIC60 1:40 pair of the pipeline about 0.25 mm (equivalent conicity 0.11
+at 0.2 mm amplitude, 0.78 at 0.3 mm, 0.19 at 3 mm); larger motion is the nonlinear model's
+(:func:`offset_response`, ``benchmarks/bench_stability.py``).
+
+References
+----------
+Wickens (2003), Fundamentals of Rail Vehicle Dynamics, chapters 2-4 (linear hunting stability);
+Zhai (2009), chapter 2 (vehicle equations); Kalker (1990) (creep coefficients).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+import xarray as xr
+
+from dynamics.excitation import HarmonicIrregularity
+from dynamics.integrate import integrate
+from dynamics.system import CoupledSystem
+from dynamics.track import RigidTrack
+from dynamics.vehicle import YAW_DAMPER_KEYS, Vehicle
+
+#: DOF kinds of the lateral plane; the rest (vertical, pitch, spin) are the vertical plane.
+LATERAL_DOFS = ("lateral", "roll", "yaw")
+BODIES = ("carbody", "frame_1", "frame_2", "wheelset_1", "wheelset_2", "wheelset_3", "wheelset_4")
+DIFFERENCE_STEP = 1.0e-7  # [m, rad, m s-1, rad s-1] central-difference step of the Jacobian
+
+
+def check_speeds(speeds, key="stability.speeds_kmh"):
+    """Speeds as a float array, refused (naming ``key``) unless non-empty, positive and increasing."""
+    v = np.asarray(speeds, dtype=float)
+    if v.ndim != 1 or v.size == 0:
+        raise ValueError(f"{key}: expected a non-empty list of speeds, got {speeds!r}")
+    if not (np.all(np.isfinite(v)) and np.all(v > 0)):
+        raise ValueError(f"{key}: every speed must be a positive number, got {speeds!r}")
+    if np.any(np.diff(v) <= 0):
+        raise ValueError(f"{key}: speeds must be strictly increasing, got {speeds!r}")
+    return v
+
+
+def rigid_track_system(vehicle, contact, geometry, speed, *, gyroscopic="rigid"):
+    """The vehicle on a rigid, perfect track at ``speed`` [m s-1] (a :class:`CoupledSystem`)."""
+    return CoupledSystem(
+        vehicle,
+        RigidTrack(),
+        contact,
+        HarmonicIrregularity(1.0, 0.0),
+        geometry,
+        speed=speed,
+        start=0.0,
+        gyroscopic=gyroscopic,
+    )
+
+
+def state_matrix(system, u0, v0, step=DIFFERENCE_STEP):
+    """``A`` of ``x_dot = A (x - x0)`` about the steady state ``(u0, v0)`` of a rigid-track system.
+
+    ``x = (q, q_dot, e)``: the ``n`` vehicle DOFs, their velocities and the ``m`` Maxwell
+    states (module docstring); ``A`` is (2n + m) square, from central differences of
+    ``system.acceleration`` with ``step``.
+    """
+    if system.track.n_dof:
+        raise ValueError("state_matrix: expected a system on a rigid track (no track DOFs)")
+    n, m = system.n_vehicle, system.n_first_order
+    x0 = np.concatenate([u0[:n], v0[:n], v0[n : n + m]])
+
+    def rate(x):
+        u, v = u0.copy(), v0.copy()
+        u[:n], v[:n], v[n : n + m] = x[:n], x[n : 2 * n], x[2 * n :]
+        a = system.acceleration(0.0, u, v)
+        return np.concatenate([x[n : 2 * n], a[:n], a[n : n + m]])
+
+    A = np.empty((x0.size, x0.size))
+    for j in range(x0.size):
+        dx = np.zeros_like(x0)
+        dx[j] = step
+        A[:, j] = (rate(x0 + dx) - rate(x0 - dx)) / (2 * step)
+    return A
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Eigenvalues of a state matrix, one per mode (``Im(s) >= 0``), sorted by frequency.
+
+    Attributes
+    ----------
+    eigenvalue : ndarray, complex [s-1]
+    frequency : ndarray [Hz], damped frequency ``Im(s) / 2 pi``
+    damping_ratio : ndarray [1], ``-Re(s) / |s|``
+    participation : ndarray (mode, body) [1]
+        Share of the mode's kinetic energy in the lateral-plane DOFs of each body of :data:`BODIES`.
+    lateral_share : ndarray [1], share of the kinetic energy in the lateral-plane DOFs
+    roll_share : ndarray [1], share of the kinetic energy in the wheelsets' roll
+    shape : ndarray (mode, n) complex, displacement part of the eigenvector
+    vector : ndarray (mode, 2n + m) complex, the whole eigenvector
+    """
+
+    eigenvalue: np.ndarray
+    frequency: np.ndarray
+    damping_ratio: np.ndarray
+    participation: np.ndarray
+    lateral_share: np.ndarray
+    roll_share: np.ndarray
+    shape: np.ndarray
+    vector: np.ndarray
+
+    def is_lateral(self):
+        """Lateral modes (more than half of the kinetic energy in lateral, roll and yaw)."""
+        return self.lateral_share > 0.5
+
+    def kind(self, k):
+        """Name of mode ``k`` (module docstring): ``"carbody hunting"``, ``"wheelset roll"``,
+        ``"bogie hunting"``, or ``"vertical"`` for a mode that is not lateral."""
+        if not self.is_lateral()[k]:
+            return "vertical"
+        if self.participation[k, 0] > 0.5 * self.lateral_share[k]:
+            return "carbody hunting"
+        if self.roll_share[k] > 0.5 * self.lateral_share[k]:
+            return "wheelset roll"
+        return "bogie hunting"
+
+
+def modes(A, vehicle, *, zero_tolerance=1e-6):
+    """Modes of the state matrix ``A`` of :func:`state_matrix` for ``vehicle`` (:class:`Modes`).
+
+    Eigenvalues with ``|s| < zero_tolerance`` [s-1] (the cyclic spin angles) are dropped.
+    """
+    n = vehicle.n_dof
+    s, X = np.linalg.eig(A)
+    keep = (s.imag >= 0) & (np.abs(s) > zero_tolerance)
+    s, X = s[keep], X[:, keep]
+    order = np.lexsort((s.real, s.imag))
+    s, X = s[order], X[:, order]
+    q = X[:n].T
+    energy = vehicle.mass * np.abs(q) ** 2
+    total = energy.sum(axis=1)
+    total[total == 0] = 1.0
+    lateral = np.array([name.split(".")[1] in LATERAL_DOFS for name in vehicle.dof_names])
+    body = np.array([name.split(".")[0] for name in vehicle.dof_names])
+    wheelset_roll = np.array([n.startswith("wheelset_") and n.endswith(".roll") for n in vehicle.dof_names])
+    participation = np.stack([(energy[:, lateral & (body == b)]).sum(axis=1) / total for b in BODIES], axis=1)
+    return Modes(
+        eigenvalue=s,
+        frequency=s.imag / (2 * np.pi),
+        damping_ratio=-s.real / np.abs(s),
+        participation=participation,
+        lateral_share=energy[:, lateral].sum(axis=1) / total,
+        roll_share=energy[:, wheelset_roll].sum(axis=1) / total,
+        shape=q,
+        vector=X.T,
+    )
+
+
+def linear_modes(vehicle, contact, geometry, speed, *, gyroscopic="rigid"):
+    """Modes of the vehicle at ``speed`` [m s-1] on a rigid, perfect track; also the system and steady state."""
+    system = rigid_track_system(vehicle, contact, geometry, speed, gyroscopic=gyroscopic)
+    u0, v0, _ = system.static_equilibrium()
+    return modes(state_matrix(system, u0, v0), vehicle), system, (u0, v0)
+
+
+def least_damped_lateral(m):
+    """Index of the least-damped lateral mode of :class:`Modes` ``m``."""
+    lateral = np.flatnonzero(m.is_lateral())
+    if lateral.size == 0:
+        raise ValueError("no lateral mode found")
+    return int(lateral[np.argmin(m.damping_ratio[lateral])])
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """Result of :func:`critical_speed`.
+
+    Attributes
+    ----------
+    speed : float [m s-1], or nan when every speed of the list is stable
+    mode_kind : str, name of the mode that loses stability (``""`` if none)
+    frequency : float [Hz], its frequency at the critical speed (nan if none)
+    """
+
+    speed: float
+    mode_kind: str
+    frequency: float
+
+
+def critical_speed(vehicle, contact, geometry, speeds, minimum_damping, *, gyroscopic="rigid", xtol=0.05):
+    """Lowest speed [m s-1] at which the least-damped lateral mode's damping ratio crosses zero.
+
+    ``speeds`` [m s-1] and ``minimum_damping`` (the least lateral damping ratio at each, from
+    :func:`least_damped_lateral`) bracket the first sign change; Brent's method locates it to
+    ``xtol`` [m s-1]. Unstable at the first speed: that speed is returned.
+    """
+    zeta = np.asarray(minimum_damping, dtype=float)
+    below = np.flatnonzero(zeta <= 0)
+    if below.size == 0:
+        return CriticalSpeed(np.nan, "", np.nan)
+
+    def least(V):
+        m, _, _ = linear_modes(vehicle, contact, geometry, V, gyroscopic=gyroscopic)
+        return m, least_damped_lateral(m)
+
+    def least_damping(V):
+        m, k = least(V)
+        return m.damping_ratio[k]
+
+    i = below[0]
+    V = float(speeds[0]) if i == 0 else scipy.optimize.brentq(least_damping, speeds[i - 1], speeds[i], xtol=xtol)
+    m, k = least(V)
+    return CriticalSpeed(float(V), m.kind(k), float(m.frequency[k]))
+
+
+def centred_conicity(contact, eta0, step=1.0e-6):
+    """Tangent conicity ``d r / d y`` [1] of the tabulated contact at the centred wheel position ``eta0`` [m].
+
+    For a symmetric pair the rolling-radius difference of the wheelset is ``2 (dr/dy) y`` to first
+    order, so this is the conicity of the linear model (central difference over ``+-step``).
+    """
+    pose = dict(wheel_vertical=0.0, wheel_roll=0.0, rail_lateral=0.0, rail_vertical=0.0, rail_roll=0.0)
+    r = [float(contact.evaluate(eta0 + d, **pose)["rolling_radius"]) for d in (step, -step)]
+    return (r[0] - r[1]) / (2 * step)
+
+
+def speed_sweep(vehicle, contact, geometry, speeds, *, gyroscopic="rigid"):
+    """:class:`Modes` at each of ``speeds`` [m s-1] and the least lateral damping ratio at each."""
+    result = [linear_modes(vehicle, contact, geometry, V, gyroscopic=gyroscopic)[0] for V in speeds]
+    return result, np.array([m.damping_ratio[least_damped_lateral(m)] for m in result])
+
+
+#: Model variants of :func:`stability_dataset`: (name, yaw dampers kept, gyroscopic model; None: as configured).
+VARIANTS = (
+    ("configured", True, None),
+    ("without yaw dampers", False, None),
+    ("without gyroscopic terms", True, "none"),
+    ("without yaw dampers and gyroscopic terms", False, "none"),
+)
+
+
+def stability_dataset(values, nominal_radius, contact, geometry, speeds, *, gyroscopic="rigid"):
+    """Eigenvalue analysis against speed as an ``xr.Dataset`` (no provenance).
+
+    Dimensions ``speed`` x ``mode`` (modes of one speed sorted by frequency, padded with NaN),
+    ``body`` (:data:`BODIES`) and ``variant`` (:data:`VARIANTS`: the critical speed of the vehicle
+    as configured, and without its yaw dampers and/or gyroscopic terms).
+
+    Parameters
+    ----------
+    values : mapping, vehicle parameters (:data:`dynamics.vehicle.VEHICLE_KEYS`, yaw dampers optional)
+    nominal_radius : float [m]
+    contact : WheelRailContact, geometry : RailGeometry
+    speeds : array [m s-1], checked by :func:`check_speeds`
+    gyroscopic : {"rigid", "none"}
+    """
+    speeds = check_speeds(speeds, key="speeds")
+    vehicle = Vehicle(values, nominal_radius)
+    sweep, least = speed_sweep(vehicle, contact, geometry, speeds, gyroscopic=gyroscopic)
+    n_modes = max(m.eigenvalue.size for m in sweep)
+    shape = (speeds.size, n_modes)
+    eigenvalue = np.full(shape, np.nan + 1j * np.nan)
+    participation = np.full(shape + (len(BODIES),), np.nan)
+    lateral_share = np.full(shape, np.nan)
+    kind = np.full(shape, "", dtype=object)
+    least_index = np.empty(speeds.size, dtype=int)
+    for i, m in enumerate(sweep):
+        n = m.eigenvalue.size
+        eigenvalue[i, :n] = m.eigenvalue
+        participation[i, :n] = m.participation
+        lateral_share[i, :n] = m.lateral_share
+        kind[i, :n] = [m.kind(k) for k in range(n)]
+        least_index[i] = least_damped_lateral(m)
+    rows = np.arange(speeds.size)
+    critical = []
+    for name, yaw_dampers, variant_gyroscopic in VARIANTS:
+        model_gyroscopic = gyroscopic if variant_gyroscopic is None else variant_gyroscopic
+        if name == "configured":
+            result = critical_speed(vehicle, contact, geometry, speeds, least, gyroscopic=model_gyroscopic)
+        else:
+            variant = Vehicle(
+                {k: v for k, v in values.items() if yaw_dampers or k not in YAW_DAMPER_KEYS}, nominal_radius
+            )
+            _, zeta = speed_sweep(variant, contact, geometry, speeds, gyroscopic=model_gyroscopic)
+            result = critical_speed(variant, contact, geometry, speeds, zeta, gyroscopic=model_gyroscopic)
+        critical.append(result)
+    ds = xr.Dataset(
+        {
+            "frequency": (
+                ("speed", "mode"),
+                eigenvalue.imag / (2 * np.pi),
+                {"units": "Hz", "long_name": "damped natural frequency"},
+            ),
+            "damping_ratio": (
+                ("speed", "mode"),
+                -eigenvalue.real / np.abs(eigenvalue),
+                {"units": "1", "long_name": "modal damping ratio -Re(s)/|s|"},
+            ),
+            "decay_rate": (
+                ("speed", "mode"),
+                -eigenvalue.real,
+                {"units": "s-1", "long_name": "decay rate -Re(s) (negative: growth)"},
+            ),
+            "participation": (
+                ("speed", "mode", "body"),
+                participation,
+                {
+                    "units": "1",
+                    "long_name": "share of the mode's kinetic energy in the body's lateral, roll and yaw motion",
+                },
+            ),
+            "lateral_share": (
+                ("speed", "mode"),
+                lateral_share,
+                {"units": "1", "long_name": "share of the mode's kinetic energy in lateral, roll and yaw motion"},
+            ),
+            "mode_kind": (
+                ("speed", "mode"),
+                kind.astype(str),
+                {"long_name": "mode name (carbody hunting, bogie hunting, wheelset roll, vertical)"},
+            ),
+            "least_damped_lateral_mode": (
+                ("speed",),
+                least_index,
+                {"units": "1", "long_name": "index of the least-damped lateral mode"},
+            ),
+            "least_lateral_damping_ratio": (
+                ("speed",),
+                least,
+                {"units": "1", "long_name": "damping ratio of the least-damped lateral mode"},
+            ),
+            "least_damped_lateral_frequency": (
+                ("speed",),
+                eigenvalue.imag[rows, least_index] / (2 * np.pi),
+                {"units": "Hz", "long_name": "frequency of the least-damped lateral mode"},
+            ),
+            "critical_speed": (
+                ("variant",),
+                [c.speed for c in critical],
+                {"units": "m s-1", "long_name": "linear critical speed (NaN: stable over the speed list)"},
+            ),
+            "critical_mode_kind": (
+                ("variant",),
+                [c.mode_kind for c in critical],
+                {"long_name": "mode that loses stability"},
+            ),
+            "critical_frequency": (
+                ("variant",),
+                [c.frequency for c in critical],
+                {"units": "Hz", "long_name": "frequency of that mode at the critical speed"},
+            ),
+        },
+        coords={
+            "speed": ("speed", speeds, {"units": "m s-1", "long_name": "running speed"}),
+            "mode": ("mode", np.arange(n_modes), {"long_name": "mode number at one speed, by frequency"}),
+            "body": ("body", list(BODIES), {"long_name": "body"}),
+            "variant": ("variant", [v[0] for v in VARIANTS], {"long_name": "model variant"}),
+        },
+    )
+    ds.attrs.update(
+        gyroscopic=gyroscopic,
+        yaw_dampers=vehicle.n_maxwell,
+        critical_speed=critical[0].speed,
+        critical_speed_kmh=critical[0].speed * 3.6,
+        hunting_mode=critical[0].mode_kind,
+        hunting_frequency=critical[0].frequency,
+        highest_speed_kmh=speeds[-1] * 3.6,
+    )
+    return ds
+
+
+#: Growth rate [s-1] of the lateral envelope above which a run is flagged as laterally unstable
+#: (e-fold in 1 s; the landed model's hunting grew at 2.7-6.9 s-1 at 380-500 km/h).
+GROWTH_RATE_LIMIT = 1.0
+MIN_GROWTH_WINDOW = 0.1  # s, shortest window judged by :func:`lateral_growth`
+
+
+@dataclass(frozen=True)
+class LateralGrowth:
+    """Result of :func:`lateral_growth`.
+
+    Attributes
+    ----------
+    rate : float [s-1], growth rate of the envelope over the window (nan: no motion)
+    window : float [s], length of the analysed end of the record
+    unstable : bool, ``rate > limit`` and the envelope growing from segment to segment
+    column : int, index of the fastest-growing column
+    amplitude : float [m], its envelope over the last segment
+    """
+
+    rate: float
+    window: float
+    unstable: bool
+    column: int
+    amplitude: float = np.nan
+
+    def message(self, names, limit=GROWTH_RATE_LIMIT):
+        """One sentence for the run's attributes."""
+        if not self.unstable:
+            return "none"
+        return (
+            f"lateral instability: the lateral envelope of {names[self.column]} grows at {self.rate:.3g} 1/s "
+            f"(limit {limit:g} 1/s) over the last {self.window:.3g} s of the run, to {self.amplitude:.3g} m"
+        )
+
+
+def lateral_growth(t, y, *, fraction=0.5, n_segments=3, limit=GROWTH_RATE_LIMIT, min_window=MIN_GROWTH_WINDOW):
+    """Exponential growth of lateral motion over the last ``fraction`` of a record.
+
+    The window is cut into ``n_segments`` equal segments of length ``h``; the envelope of each
+    column of ``y`` (times ``t`` [s], shape (time, column), e.g. the wheelsets' lateral
+    displacement [m]) in a segment is its largest ``|y - median|`` (over the record), and the
+    growth rate ``ln(m_last / m_first) / ((n_segments - 1) h)``: exact for an exponentially growing
+    or decaying oscillation whose period is shorter than ``h`` (a sixth of the record by
+    default). The run is unstable when the fastest rate exceeds ``limit`` [s-1] and the envelope
+    grows from each segment to the next, so that a stationary forced response is not flagged,
+    over a window of at least ``min_window`` [s] (a shorter one cannot tell a forced transient
+    from an instability: its rate is reported, not flagged). The rate is that of the motion
+    whatever its size: growth of round-off-level motion on a perfect track is an instability too.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float).reshape(t.size, -1)
+    start = t[-1] - fraction * (t[-1] - t[0])
+    h = (t[-1] - start) / n_segments
+    segment = np.minimum(((t - start) // h).astype(int), n_segments - 1)
+    deviation = np.abs(y - np.median(y, axis=0))
+    envelope = np.array([deviation[segment == k].max(axis=0) for k in range(n_segments)])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rates = np.log(envelope[-1] / envelope[0]) / ((n_segments - 1) * h)
+    rates[~np.all(envelope > 0, axis=0)] = np.nan
+    if np.all(np.isnan(rates)):
+        return LateralGrowth(np.nan, float(t[-1] - start), False, 0)
+    j = int(np.nanargmax(rates))
+    growing = bool(np.all(np.diff(envelope[:, j]) > 0))
+    flagged = rates[j] > limit and growing and t[-1] - start >= min_window
+    return LateralGrowth(float(rates[j]), float(t[-1] - start), bool(flagged), j, float(envelope[-1, j]))
+
+
+def offset_response(vehicle, contact, geometry, speed, offset, duration, dt, *, gyroscopic="rigid", stride=10):
+    """Lateral wheelset motion of the nonlinear model on a rigid, perfect track after an offset.
+
+    Every wheelset starts ``offset`` [m] to the left of its steady centred position; Zhai's
+    method (:func:`dynamics.integrate.integrate`) with step ``dt`` [s] over ``duration`` [s].
+
+    Returns
+    -------
+    t : ndarray [s], every ``stride``-th step
+    y : ndarray (time, wheelset) [m], lateral displacement of the four wheelsets
+    """
+    system = rigid_track_system(vehicle, contact, geometry, speed, gyroscopic=gyroscopic)
+    u0, v0, _ = system.static_equilibrium()
+    u0[system.wheelset_lateral_dofs] += offset
+    r = integrate(
+        system.acceleration,
+        u0,
+        v0,
+        (0.0, duration),
+        dt,
+        stride=stride,
+        save=("u",),
+        first_order=system.n_first_order,
+        omega_max=None,
+    )
+    return r.t, r.u[:, system.wheelset_lateral_dofs]
+
+
+def limit_cycle(t, y, *, tail=0.25, decay_ratio=0.1):
+    """``(amplitude, sustained)`` of a free response ``y`` (time, column) [m].
+
+    ``amplitude`` is the largest half peak-to-peak value of a column over the last ``tail`` of the
+    record (a steady offset does not count); the oscillation is sustained when that is at least
+    ``decay_ratio`` of the same measure over the record's second quarter.
+    """
+    y = np.asarray(y, dtype=float).reshape(len(t), -1)
+    n = len(t)
+    end = 0.5 * np.ptp(y[int((1 - tail) * n) :], axis=0).max()
+    early = 0.5 * np.ptp(y[n // 4 : n // 2], axis=0).max()
+    return float(end), bool(early > 0 and end >= decay_ratio * early)
