@@ -114,6 +114,10 @@ analysis:
     creepage_case: harmonic_v500
     max_frequency: 500.0
 
+# linear stability at three speeds (rule compute_stability)
+stability:
+  speeds_kmh: [300, 500, 700]
+
 use_archive: false
 
 # one harmonic case: it is both the reference and the resonance case (ratios of 1)

@@ -48,7 +48,7 @@ def test_every_figure_of_rule_all_is_reported_with_a_caption_and_a_category():
     for figure, entry in reported.items():
         assert entry["caption"] == figure and (REPOSITORY / "workflow" / "report" / f"{figure}.rst").is_file()
     categories = {entry["category"] for entry in reported.values()}
-    assert categories == {"FE", "Contact", "Track", "Study figures", "Sweep"}
+    assert categories == {"FE", "Contact", "Track", "Study figures", "Sweep", "Vehicle"}
 
 
 @pytest.mark.parametrize("name", sorted(CONFIGS))

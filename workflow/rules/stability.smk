@@ -11,7 +11,12 @@ rule compute_stability:
         rail=config["profiles"]["rail"],
     output:
         eigen="results/stability/eigen.nc",
-        figure="results/figures/stability_root_locus.png",
+        figure=report(
+            "results/figures/stability_root_locus.png",
+            caption="../report/stability_root_locus.rst",
+            category="Vehicle",
+            subcategory="stability",
+        ),
     params:
         library=library_source("compute_stability.py"),
         settings=config.get("stability", {}),
