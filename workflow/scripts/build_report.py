@@ -691,19 +691,7 @@ if __name__ == "__main__":  # true when Snakemake runs the script; false on impo
     with rule_errors_logged(sm.log[0]):
         cases = list(sm.params.cases)
         main(
-            {
-                k: sm.input[k]
-                for k in (
-                    "harmonic",
-                    "white_noise",
-                    "decomposition",
-                    "variants",
-                    "wheelset_modes",
-                    "track_modes",
-                    "sensitivity",
-                )
-                if k in sm.input.keys()
-            },
+            {k: sm.input[k] for k in REPORT_INPUTS if k in sm.input.keys()},
             {c: {"rigid": r, "elastic": e} for c, r, e in zip(cases, sm.input.rigid, sm.input.elastic)},
             sm.params.settings,
             sm.params.config,
