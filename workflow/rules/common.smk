@@ -1,5 +1,6 @@
 # Helper functions of the rules; no rules here. The scripts import the project's installed
 # packages (pip install -e .), never through PYTHONPATH.
+import functools
 from pathlib import Path
 
 from pipeline.source import library_sha256
@@ -33,6 +34,7 @@ VARIANT_SEPARATOR = "-"
 ``analysis.variants``); case and variant names must not contain it."""
 
 
+@functools.cache
 def variant_cases():
     """``{run case name: (base case, variant)}`` of config ``analysis.variants``, names checked."""
     if "variants" not in config["analysis"]:
@@ -138,15 +140,16 @@ def sensitivity_cases():
 
 def sensitivity_simulation_inputs(wildcards):
     """Inputs of an EW run of the sensitivity: those of the case, with the sensitivity's wheelset
-    set and its FE modes in place of the study's."""
-    if wildcards.case not in sensitivity_cases():
+    set and its FE modes (``SENSITIVITY_CASES``, ``SENSITIVITY_FE`` of sensitivity.smk) in place of
+    the study's."""
+    if wildcards.case not in SENSITIVITY_CASES:
         raise ValueError(
             f"results/dynamics/wheelset_sensitivity/{wildcards.case}: not a case of config "
-            f"sensitivity.cases {sensitivity_cases()}"
+            f"sensitivity.cases {SENSITIVITY_CASES}"
         )
     inputs = simulation_inputs(wildcards)
     inputs["wheelset"] = config["sensitivity"]["wheelset"]
-    inputs["wheelset_modes"] = "results/fem/wheelset_sensitivity/wheelset_modes.nc"
+    inputs["wheelset_modes"] = SENSITIVITY_FE
     return inputs
 
 
@@ -173,7 +176,6 @@ def analysis_settings(section):
 # Archive switch (config use_archive, rules in archive.smk): with use_archive=true the analysis,
 # figure and report rules read the compact, checksummed copies in results/archive/ in place of
 # the FE, track, contact and dynamics datasets, so that they rebuild without running those stages.
-import functools
 import hashlib
 
 ARCHIVE = "results/archive"
