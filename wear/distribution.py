@@ -112,11 +112,34 @@ class WearDistribution:
         return angle_grid(self.depth.size)
 
 
-def distribute_wear(history, law, radius, points, band_width=None, patch_shape="hertz"):
+def _whole_revolutions(centre, box, radius):
+    """Weights [1] of the samples' arcs that keep the largest whole number of revolutions from the
+    first arc's start, the last kept arc cut where that ends: ``(weights, centre, box)``."""
+    circumference = 2.0 * np.pi * radius
+    start = centre[0] - 0.5 * box[0]
+    covered = np.cumsum(box)
+    revolutions = np.floor(covered[-1] / circumference * (1.0 + 1e-12))
+    if revolutions < 1:
+        raise ValueError(
+            f"wheel_angle: the record covers {covered[-1] / circumference:.3g} revolutions; whole "
+            "revolutions need at least one"
+        )
+    end = revolutions * circumference
+    kept = np.clip((end - (covered - box)) / np.where(box > 0, box, 1.0), 0.0, 1.0)
+    kept[box <= 0] = (covered[box <= 0] <= end).astype(float)
+    lower = start + covered - box
+    box = kept * box
+    return kept, lower + 0.5 * box, box
+
+
+def distribute_wear(history, law, radius, points, band_width=None, patch_shape="hertz", whole_revolutions=False):
     """Wear depth around the circumference of a wheel of ``radius`` [m] on ``points`` angles.
 
     ``law`` is a wear law with ``volume_rate(history)`` [m3/s] (``wear.archard``); ``band_width``
-    and ``patch_shape`` as in the module docstring. Returns a :class:`WearDistribution`.
+    and ``patch_shape`` as in the module docstring. With ``whole_revolutions`` only the largest
+    whole number of wheel revolutions from the record's start is kept (the sample in which it ends
+    counted by the fraction of its arc before the end), so that a steady wear leaves no partial
+    revolution on the tread; the distance is then the kept part's. Returns a :class:`WearDistribution`.
     """
     radius = positive_scalar("radius", radius)
     points = positive_integer("points", points)
@@ -126,6 +149,11 @@ def distribute_wear(history, law, radius, points, band_width=None, patch_shape="
         band_width = positive_scalar("band_width", band_width)
     removed = non_negative("volume_rate", law.volume_rate(history)) * history.time_step
     centre, box = _swept_arcs(history.wheel_angle, radius)
+    distance = history.rolled_distance
+    if whole_revolutions:
+        kept, centre, box = _whole_revolutions(centre, box, radius)
+        removed = removed * kept
+        distance = float((history.speed * kept).sum() * history.time_step)
     wearing = removed > 0
     dv, centre, box = removed[wearing], centre[wearing], box[wearing]
     half_length = history.semi_axis_a[wearing]
@@ -153,7 +181,7 @@ def distribute_wear(history, law, radius, points, band_width=None, patch_shape="
         fraction = _swept_fraction(lower + cell, a, b, patch_shape) - _swept_fraction(lower, a, b, patch_shape)
         weights = np.maximum(fraction, 0.0) * density[part, None]
         depth += np.bincount(np.mod(index, points).ravel(), weights=weights.ravel(), minlength=points)
-    return WearDistribution(radius, depth, float(removed.sum()), history.rolled_distance, band_width)
+    return WearDistribution(radius, depth, float(removed.sum()), distance, band_width)
 
 
 def wear_step(distribution, step_distance, rim_allowance):

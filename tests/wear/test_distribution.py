@@ -145,3 +145,21 @@ def test_archard_wear_depth_of_a_steady_contact_in_closed_form():
     s = 3 * 2.0 * np.pi * RADIUS
     assert wear.distance == pytest.approx(s, rel=1e-14)
     np.testing.assert_allclose(wear.depth, 5e-4 * 7e4 * 1e-3 * s / (HARDNESS * 8e-3 * 2.0 * np.pi * RADIUS), rtol=1e-11)
+
+
+def test_whole_revolutions_leave_a_steady_wear_uniform():
+    # 3.37 revolutions of a steady contact: the partial revolution would wear 37 % of the tread
+    # once more (order 1 at 12 % of the mean); cut at 3 revolutions the depth is uniform.
+    samples = 1201
+    history = constant_contact(samples, whole_revolutions(3.37, samples))
+    partial = distribute_wear(history, ARCHARD, RADIUS, POINTS)
+    whole = distribute_wear(history, ARCHARD, RADIUS, POINTS, whole_revolutions=True)
+    mean = whole.depth.mean()
+    assert np.abs(fourier_coefficients(partial.angle, partial.depth, 1))[0] > 0.1 * mean
+    np.testing.assert_allclose(whole.depth, mean, rtol=1e-9)
+    assert whole.distance == pytest.approx(3 * 2.0 * np.pi * RADIUS, rel=1e-12)
+    assert whole.volume == pytest.approx(partial.volume * 3 / 3.37, rel=1e-9)
+    with pytest.raises(ValueError, match=r"wheel_angle: the record covers 0.5 revolutions; whole revolutions need"):
+        distribute_wear(
+            constant_contact(101, whole_revolutions(0.5, 101)), ARCHARD, RADIUS, POINTS, whole_revolutions=True
+        )
