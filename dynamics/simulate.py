@@ -452,9 +452,22 @@ def build(
     rail,
     wheelset_modes=None,
     model="rigid",
+    out_of_roundness=None,
+    initial_wheel_angle=None,
+    traction_coefficient=None,
 ):
     """Coupled system, initial state and run parameters of one case, a :class:`BuiltCase`;
-    ``model`` one of :data:`WHEELSET_MODELS`."""
+    ``model`` one of :data:`WHEELSET_MODELS`.
+
+    ``out_of_roundness``: ``None`` (round wheels) or 8 objects with ``deviation(angle)`` and
+    ``derivative(angle)`` [m, m rad-1], ws1 left, ws1 right, ws2 left, ... (e.g.
+    ``wear.roughness.WheelOutOfRoundness``); ``initial_wheel_angle`` (4,) [rad] the wheelsets'
+    rotation angles at t = 0 (default 0); ``traction_coefficient`` ``mu_t`` [1] of the driving
+    torque ``mu_t W_i r0`` on each wheelset (default the case's ``traction_coefficient``, else 0),
+    below the friction coefficient (:class:`dynamics.system.CoupledSystem`, module docstring of
+    :mod:`dynamics.system`). The static equilibrium carries the torque: the run starts at the
+    creepage it needs.
+    """
     if model not in WHEELSET_MODELS:
         raise CaseError(f"case '{case_name}': model must be one of {list(WHEELSET_MODELS)}, got {model!r}")
     variant = WHEELSET_MODELS[model]
@@ -563,17 +576,31 @@ def build(
         wheel, rail, contact_values, wheelset_values, track_values, settings, model=contact_model
     )
     compliance = track.residual_vertical_compliance() if settings.get("residual_compliance", True) else None
-    system = CoupledSystem(
-        vehicle,
-        track,
-        contact,
-        excitation,
-        geometry,
-        speed=speed,
-        start=start,
-        compliance=compliance,
-        gyroscopic=gyroscopic,
-    )
+    if traction_coefficient is None:
+        traction_coefficient = case.get("traction_coefficient", 0.0)
+    friction = contact_values["friction_coefficient"]
+    if not (isinstance(traction_coefficient, (int, float)) and 0 <= traction_coefficient < friction):
+        raise CaseError(
+            f"case '{case_name}': traction_coefficient must be a number >= 0 below the friction coefficient "
+            f"{friction:g}, got {traction_coefficient!r}"
+        )
+    try:
+        system = CoupledSystem(
+            vehicle,
+            track,
+            contact,
+            excitation,
+            geometry,
+            speed=speed,
+            start=start,
+            compliance=compliance,
+            gyroscopic=gyroscopic,
+            out_of_roundness=out_of_roundness,
+            initial_wheel_angle=initial_wheel_angle,
+            traction_coefficient=float(traction_coefficient),
+        )
+    except ValueError as exc:  # the out-of-roundness objects or the initial wheel angles
+        raise CaseError(f"case '{case_name}': {exc}") from exc
     u0, v0, wheel_load = system.static_equilibrium()
 
     # stability: the track's highest mode, and the wheel on its Hertz spring over the rail modes
@@ -753,6 +780,10 @@ def _record(system, t, u, v):
         wheel_roll=c.wheel_rotation[:, 0],
         wheel_yaw=c.wheel_rotation[:, 2],
         irregularity=c.irregularity_vertical,
+        wheel_radius_deviation=c.radius_deviation,
+        contact_semi_axis_a=c.resultant("a"),
+        contact_semi_axis_b=c.resultant("b"),
+        wheel_angle=system.wheel_angle(t, u),
         vehicle=uv.copy(),
         vehicle_lateral=uv[system.wheelset_lateral_dofs],
         yaw_damper_force=system.vehicle.maxwell_forces(v[system.maxwell_slice]),
@@ -815,11 +846,18 @@ def _dataset(built, records, output_step):
         "wheel_roll": ("rad", "roll angle of the wheel (rigid motion plus deformation), vehicle frame"),
         "wheel_yaw": ("rad", "yaw angle of the wheel (rigid motion plus deformation)"),
         "irregularity": ("m", "vertical irregularity under the wheel, positive raising the rail head"),
+        "wheel_radius_deviation": (
+            "m",
+            "radius deviation of the wheel at the contact (out-of-roundness), positive where the wheel is larger",
+        ),
+        "contact_semi_axis_a": ("m", "contact ellipse semi-axis in the rolling direction"),
+        "contact_semi_axis_b": ("m", "contact ellipse semi-axis in the lateral direction"),
     }
+    weighted = PATCH_RESULTANTS + ("contact_semi_axis_a", "contact_semi_axis_b")
     data = {}
     for name, (units, long_name) in per_wheel.items():
         arr = records[name].reshape(len(t), N_WHEELSETS, 2)
-        if name in PATCH_RESULTANTS and system.n_patches > 1:
+        if name in weighted and system.n_patches > 1:
             long_name += " (mean over the contact patches weighted by their normal forces)"
         data[name] = (("time", "wheelset", "side"), arr, {"units": units, "long_name": long_name})
     if system.n_patches > 1:
@@ -839,6 +877,15 @@ def _dataset(built, records, output_step):
         ):
             arr = records[name].reshape(len(t), N_WHEELSETS, 2, system.n_patches)
             data[name] = (("time", "wheelset", "side", "patch"), arr, {"units": units, "long_name": long_name})
+    data["wheel_angle"] = (
+        ("time", "wheelset"),
+        records["wheel_angle"],
+        {
+            "units": "rad",
+            "long_name": "wheelset rotation angle phi, unwrapped, positive rolling forward (spin perturbation "
+            "included); the wheel's material angle in contact is theta = phi mod 2 pi (wear.roughness)",
+        },
+    )
     q = records["vehicle"]
     units_of = {"lateral": "m", "vertical": "m", "roll": "rad", "pitch": "rad", "yaw": "rad", "spin": "rad"}
     for body in ("carbody", "frame_1", "frame_2"):
@@ -910,6 +957,11 @@ def _dataset(built, records, output_step):
         creep_damping=built.creep_damping,
         contact_patches_per_wheel=system.n_patches,
         yaw_dampers=veh.n_maxwell,
+        traction_coefficient=system.traction_coefficient,
+        initial_wheel_angle=system.initial_wheel_angle,
+        initial_wheel_angle_units="rad",
+        **_out_of_roundness_record(system, data["wheel_radius_deviation"][1]),
+        out_of_roundness_max_amplitude_units="m",
     )
     for key, value in exc.items():
         if key != "type":
@@ -930,6 +982,20 @@ def _dataset(built, records, output_step):
     ds.attrs.update(built.wheelset_mass_record)  # wheelset_rigid_body: source, both values
     ds.attrs["wheelset_mass_units"] = "kg; inertias kg m2; difference = vehicle - fe"
     return ds
+
+
+def _out_of_roundness_record(system, deviation):
+    """Run attributes of the wheels' out-of-roundness: ``out_of_roundness`` ("none", "orders 1-N" or
+    "deviation functions") and ``out_of_roundness_max_amplitude`` [m], the largest order amplitude
+    (the largest recorded ``|Delta r|`` for objects without amplitudes)."""
+    wheels = system.out_of_roundness
+    if wheels is None:
+        return {"out_of_roundness": "none", "out_of_roundness_max_amplitude": 0.0}
+    if all(hasattr(w, "amplitudes") for w in wheels):
+        orders = max(np.size(w.amplitudes) for w in wheels)
+        amplitude = max(float(np.max(w.amplitudes, initial=0.0)) for w in wheels)
+        return {"out_of_roundness": f"orders 1-{orders}", "out_of_roundness_max_amplitude": amplitude}
+    return {"out_of_roundness": "deviation functions", "out_of_roundness_max_amplitude": float(np.abs(deviation).max())}
 
 
 def _modal_mask(vehicle):

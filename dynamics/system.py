@@ -38,6 +38,25 @@ Wheel/rail coupling, for each of the eight wheels at its own track position
    the spin moment ``Mz e_n`` enter the vehicle as ``T^T F + R^T (arm x F + M)`` and the rail,
    reversed, at the contact point (lever about the rail axis included).
 
+Wheel out-of-roundness. Wheelset ``i`` turns by ``phi_i(t) = phi_i0 + V t / r0 + beta_i(t)``,
+``beta_i`` its spin perturbation (about +y, the sense of rolling forward: ``omega_y = V / r0 +
+beta_dot`` in item 4), and wheel ``k`` touches the rail at the material angle ``theta = phi_i``
+(convention of ``wear.roughness``). Its radius deviation there, ``Delta r = r_k(phi_i)``, enters
+as a rail irregularity of ``+Delta r`` under that wheel alone: ``z_irr + Delta r`` in the rail
+head's height (item 2) and the rate ``d Delta r / dt = (V / r0 + beta_dot) dr/dtheta`` where
+``V dz_irr/ds`` enters (item 4); the wheel's rolling radius at the contact is ``r + Delta r``
+(the whole profile of that section moves out radially), in the arm, hence in the longitudinal
+creepage ``(V - omega_y (r + Delta r)) / V`` and in the creep forces' moment about the axle. First
+order in ``Delta r``; neglected, as for the rail irregularity, are the shift of the contact point
+along x by ``dr/dtheta`` (the moment ``N dr/dtheta`` of the normal force about the axle, ``n N /
+f11`` of the creep moment at order ``n``) and the tilt of the contact normal by ``dr / (R
+dtheta)``.
+
+Traction. A driving torque ``mu_t W_i r0`` about +y on the spin of wheelset ``i`` (``W_i`` its
+static load, :meth:`CoupledSystem.static_equilibrium`): the wheels turn faster than rolling
+(``xi_x < 0``) and the creep force ``Fx = mu_t W_i r0 / r`` drives the wheels forward. The speed
+stays kinematic (no longitudinal DOFs).
+
 Implicit creep damping. The lateral creep force of a patch depends on the rates through
 ``xi_y = g . u_dot / V + ...`` and acts through the same vector, ``f = g Fy``: with
 ``tau = -dFy / dxi_y`` (``f22`` unsaturated) it is a dashpot ``C = (tau / V) g g^T`` between the
@@ -98,6 +117,23 @@ def _contact_poses(side, disp, rail_vertical, rail_lateral, rail_roll, z_irr, y_
         pose[3, k] = rail_y + s * (-rail_lateral[k] - rail_roll[k] * h + y_irr[k])
         pose[4, k] = rail_z + (-rail_vertical[k] + z_irr[k])
         pose[5, k] = s * rail_roll[k]
+
+
+@numba.njit(cache=True)
+def _radius_deviation(angle, coefficient, deviation, slope):
+    """Radius deviation ``r_k = Re sum_n c_kn z^n`` and its slope ``dr_k/dtheta = -Im sum_n n c_kn z^n``,
+    ``z = exp(i phi_k)``, of every wheel at its angle ``phi_k`` (wheels,), into ``deviation`` and
+    ``slope``: orders n = 1..N of the complex coefficients ``c = A exp(i p)`` (wheels, N), ``A cos(n
+    phi + p)`` of ``wear.roughness``, the powers ``z^n`` by recurrence (one complex product an order)."""
+    for k in range(angle.size):
+        c, s = np.cos(angle[k]), np.sin(angle[k])
+        zr, zi, r, dr = 1.0, 0.0, 0.0, 0.0
+        for j in range(coefficient.shape[1]):
+            zr, zi = zr * c - zi * s, zr * s + zi * c
+            a = coefficient[k, j]
+            r += a.real * zr - a.imag * zi
+            dr -= (j + 1.0) * (a.real * zi + a.imag * zr)
+        deviation[k], slope[k] = r, dr
 
 
 @numba.njit(cache=True)
@@ -342,7 +378,7 @@ class ContactState:
     rail_contact_y: np.ndarray
     """Contact point on the rail from the rail profile origin, side frame [m]."""
     rolling_radius: np.ndarray
-    """Wheel rolling radius at the contact point [m]."""
+    """Wheel rolling radius at the contact point, the radius deviation included [m]."""
     contact_angle: np.ndarray
     """Contact angle, side frame (positive with the contact plane falling towards the track centre) [rad]."""
     separation: np.ndarray
@@ -401,6 +437,8 @@ class ContactState:
     """(8, 3): rotation of the wheel (roll, spin, yaw; rigid motion plus deformation), vehicle frame [rad]."""
     irregularity_vertical: np.ndarray
     """Vertical irregularity under the wheel, positive raising the rail head [m]."""
+    radius_deviation: np.ndarray
+    """Radius deviation of the wheel at the contact, ``Delta r`` (module docstring), zero for round wheels [m]."""
 
     def wheel_force(self):
         """(8, 3): resultant contact force on each wheel, the sum over its patches [N]."""
@@ -445,10 +483,32 @@ class CoupledSystem:
         Gyroscopic terms of the spinning wheelsets (:meth:`Vehicle.gyroscopic_matrix`,
         :data:`dynamics.vehicle.GYROSCOPIC_OPTIONS`): the rigid-body roll/yaw coupling, none, or
         that plus the elastic wheelsets' modal coupling (their ``gyroscopic_coefficients``).
+    out_of_roundness : sequence of 8 objects with ``deviation(angle)`` and ``derivative(angle)``, optional
+        Radius deviation [m] and ``dr/dtheta`` [m rad-1] of each wheel (ws1 left, ws1 right, ...)
+        at material angles [rad] (``wear.roughness.WheelOutOfRoundness``; objects with
+        ``amplitudes`` and ``phases`` of orders 1..N are evaluated from those); ``None``: round.
+    initial_wheel_angle : array (4,) [rad], optional
+        Rotation angle ``phi_i0`` of each wheelset at t = 0 (module docstring), default 0.
+    traction_coefficient : float [1]
+        ``mu_t`` of the driving torque ``mu_t W_i r0`` on each wheelset (module docstring, "Traction");
+        the torque is set by :meth:`static_equilibrium` from its loads (``driving_torque``).
     """
 
     def __init__(
-        self, vehicle, track, contact, excitation, geometry, *, speed, start, compliance=None, gyroscopic="rigid"
+        self,
+        vehicle,
+        track,
+        contact,
+        excitation,
+        geometry,
+        *,
+        speed,
+        start,
+        compliance=None,
+        gyroscopic="rigid",
+        out_of_roundness=None,
+        initial_wheel_angle=None,
+        traction_coefficient=0.0,
     ):
         if not speed > 0:
             raise ValueError(f"speed: expected a positive value in m/s, got {speed}")
@@ -490,12 +550,62 @@ class CoupledSystem:
         self._geometry = np.array([g.wheel_lateral, g.nominal_radius, g.rail_lateral, g.rail_vertical, g.head_height])
         self._compliance = np.empty(0) if compliance is None else np.full(N_WHEELS, float(compliance))
         self.wheelset_lateral_dofs = [vehicle.dof(f"wheelset_{i + 1}.lateral") for i in range(N_WHEELSETS)]
+        self.spin_dofs = [vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)]
         self._inverse_mass, self._inverse_mass_key = None, None  # of wheel_inverse_mass
+        self._set_out_of_roundness(out_of_roundness, initial_wheel_angle)
+        if not (np.isfinite(traction_coefficient) and traction_coefficient >= 0):
+            raise ValueError(f"traction_coefficient: expected a number >= 0, got {traction_coefficient!r}")
+        self.traction_coefficient = float(traction_coefficient)
+        self.driving_torque = np.zeros(N_WHEELSETS)  # [N m] about +y, mu_t W_i r0 (static_equilibrium)
+        self._drive = None  # its generalised force on the vehicle, None without traction
+
+    def _set_out_of_roundness(self, wheels, initial_wheel_angle):
+        angle = np.zeros(N_WHEELSETS) if initial_wheel_angle is None else np.asarray(initial_wheel_angle, float)
+        if angle.shape != (N_WHEELSETS,) or not np.isfinite(angle).all():
+            raise ValueError(f"initial_wheel_angle: expected {N_WHEELSETS} finite angles, got {initial_wheel_angle!r}")
+        self.initial_wheel_angle = angle
+        self.out_of_roundness, self._orders = None, None
+        if wheels is None:
+            return
+        wheels = tuple(wheels)
+        methods = ("deviation", "derivative")
+        if len(wheels) != N_WHEELS or not all(callable(getattr(w, m, None)) for w in wheels for m in methods):
+            raise ValueError(
+                f"out_of_roundness: expected {N_WHEELS} objects (ws1 left, ws1 right, ws2 left, ...) with methods "
+                f"deviation(angle) and derivative(angle), got {wheels!r}"
+            )
+        self.out_of_roundness = wheels
+        if all(hasattr(w, "amplitudes") and hasattr(w, "phases") for w in wheels):
+            coefficient = np.zeros((N_WHEELS, max(np.size(w.amplitudes) for w in wheels)), dtype=complex)
+            for k, w in enumerate(wheels):
+                coefficient[k, : np.size(w.amplitudes)] = np.asarray(w.amplitudes) * np.exp(1j * np.asarray(w.phases))
+            self._orders = coefficient
 
     # ------------------------------------------------------------------ kinematics
     def positions(self, t):
         """Track positions [m] of the eight wheels at time ``t`` [s]."""
         return self.x0 + self.speed * t
+
+    def wheel_angle(self, t, u):
+        """Rotation angles (4,) [rad] of the wheelsets, unwrapped, positive rolling forward:
+        ``phi_i = phi_i0 + V t / r0 + beta_i`` (module docstring, "Wheel out-of-roundness")."""
+        return self.initial_wheel_angle + self.speed * t / self.geometry.nominal_radius + u[self.spin_dofs]
+
+    def radius_deviation(self, t, u, v):
+        """Radius deviation ``Delta r`` (8,) [m] of each wheel at its contact and its rate ``(V / r0 +
+        beta_dot) dr/dtheta`` (8,) [m s-1]; zeros for round wheels (``out_of_roundness=None``)."""
+        if self.out_of_roundness is None:
+            return np.zeros(N_WHEELS), np.zeros(N_WHEELS)
+        ws = self.wheelset_of_wheel
+        angle = self.wheel_angle(t, u)[ws]
+        if self._orders is not None:
+            deviation, slope = np.empty(N_WHEELS), np.empty(N_WHEELS)
+            _radius_deviation(angle, self._orders, deviation, slope)
+        else:
+            deviation = np.array([float(w.deviation(a)) for w, a in zip(self.out_of_roundness, angle)])
+            slope = np.array([float(w.derivative(a)) for w, a in zip(self.out_of_roundness, angle)])
+        spin = self.speed / self.geometry.nominal_radius + v[self.spin_dofs]
+        return deviation, spin[ws] * slope
 
     def contact_state(self, t, u, v, vertical_offset=0.0, hertz_only=False):
         """All contact quantities of the eight wheels at state ``(u, v)``, a :class:`ContactState`.
@@ -512,10 +622,16 @@ class CoupledSystem:
         x = self.positions(t)
         z_t, y_t, phi_t, zd_t, yd_t, phid_t = self.track.rail_state_at(x, self.side_index, ut, vt)
         z_irr, dz_irr, y_irr, _ = self.excitation.at_rails(x, self._right)  # vehicle frame
+        z_seen, dz_seen = z_irr, dz_irr  # the rail as the wheel sees it: out-of-roundness added
+        deviation, deviation_rate = self.radius_deviation(t, u, v)
+        if self.out_of_roundness is not None:
+            z_seen, dz_seen = z_irr + deviation, dz_irr + deviation_rate / self.speed
         pose = np.empty((6, N_WHEELS))
-        _contact_poses(SIDE_SIGN, disp, z_t, y_t, phi_t, z_irr, y_irr, self._geometry, pose)
+        _contact_poses(SIDE_SIGN, disp, z_t, y_t, phi_t, z_seen, y_irr, self._geometry, pose)
         pose[1] += vertical_offset
         contact = self.contact.evaluate_poses(pose, np.empty(0) if hertz_only else self._compliance)
+        if self.out_of_roundness is not None:
+            contact[_RADIUS] += deviation[:, None]
 
         P = self.n_patches
         creepage, creep, lever_y = np.empty((3, N_WHEELS, P)), np.empty((3, N_WHEELS, P)), np.empty((N_WHEELS, P))
@@ -527,7 +643,7 @@ class CoupledSystem:
             rate,
             contact,
             rail_velocity,
-            dz_irr,
+            dz_seen,
             self.speed,
             g.nominal_radius,
             g.head_height,
@@ -558,6 +674,7 @@ class CoupledSystem:
             wheel_displacement=disp[:, :3],
             wheel_rotation=disp[:, 3:],
             irregularity_vertical=z_irr,
+            radius_deviation=deviation,
         )
 
     # ------------------------------------------------------------------ forces
@@ -651,6 +768,8 @@ class CoupledSystem:
             e = v[self.maxwell_slice]
             f_vehicle = f_vehicle - veh.maxwell_G.T @ veh.maxwell_forces(e)
             a[self.maxwell_slice] = veh.maxwell_rates(vv, e)
+        if self._drive is not None:
+            f_vehicle = f_vehicle + self._drive
         a[self.vehicle_slice] = (veh.gravity + f_vehicle - veh.K @ uv - self.damping @ vv) / veh.mass
         f_internal = self.track.internal_force(u[self.track_slice], v[self.track_slice])
         _track_acceleration(f_track, f_internal, self.track.mass, a[self.track_slice])
@@ -667,9 +786,14 @@ class CoupledSystem:
         rolling-radius and spin creepages), each wheel at the height at which the vertical
         contact force of its patches carries its load (:meth:`carrying_offset`); the
         vehicle is solved again with those heights. Each wheelset spins at the rate ``V / r`` of
-        its mean rolling radius, so that no net longitudinal creep torque acts on it. Lateral and
-        yaw DOFs stay zero (vehicle and track are symmetric). Iterated ``n_iterations`` times
-        (the loads change only by the small differences of track stiffness under the wheels).
+        its mean rolling radius, so that no net longitudinal creep torque acts on it; with a
+        ``traction_coefficient`` the driving torque ``mu_t W_i r0`` is set from the loads and the
+        spin rate raised until the creep forces' moment balances it (a Newton step per iteration
+        on the linear creep law's tangent ``sum f11 r^2 / V``). The round rolling radius is used
+        (``rolling_radius - radius_deviation``): the deviation at t = 0 does not bias the spin.
+        Lateral and yaw DOFs stay zero (vehicle and track are symmetric). Iterated
+        ``n_iterations`` times (the loads change only by the small differences of track stiffness
+        under the wheels).
 
         Returns
         -------
@@ -701,19 +825,46 @@ class CoupledSystem:
             u[np.nonzero(keep)[0]] = sol[:n]
             return -sol[n:]
 
+        excess = np.zeros(N_WHEELSETS)  # spin rate above rolling that carries the driving torque
         for _ in range(n_iterations):
             load = solve_vehicle(target)
-            radius = self.contact_state(0.0, u, v).resultant("rolling_radius").reshape(N_WHEELSETS, 2).mean(axis=1)
-            v[spin_dofs] = self.speed / radius - self.speed / self.geometry.nominal_radius
+            c = self.contact_state(0.0, u, v)
+            radius = (c.resultant("rolling_radius") - c.radius_deviation).reshape(N_WHEELSETS, 2).mean(axis=1)
+            v[spin_dofs] = self.speed / radius - self.speed / self.geometry.nominal_radius + excess
             # track under the contact forces of wheels that carry exactly their loads
             carried = self.contact_state(0.0, u, v, self.carrying_offset(u, v, load))
-            u[self.track_slice] += relaxation * (solve_track(self.contact_forces(carried)[1]) - u[self.track_slice])
+            f_vehicle, f_track = self.contact_forces(carried)
+            u[self.track_slice] += relaxation * (solve_track(f_track) - u[self.track_slice])
+            if self.traction_coefficient:
+                self._set_driving_torque(load)
+                residual = f_vehicle[spin_dofs] + self.driving_torque
+                excess += residual / self._spin_creep_stiffness(carried)
             # wheel heights that carry those loads over the deflected rails
             target = target + self.carrying_offset(u, v, load)
         load = solve_vehicle(target)
         if np.any(load <= 0):
             raise RuntimeError(f"static equilibrium: non-positive wheel load {load} N")
+        if self.traction_coefficient:
+            v[spin_dofs] += residual / self._spin_creep_stiffness(carried)  # the last Newton step
+            if np.any(np.abs(residual) > 1e-6 * self.driving_torque):
+                raise RuntimeError(
+                    f"static equilibrium: the creep forces do not carry the driving torque {self.driving_torque} N m "
+                    f"(residual {residual} N m): traction_coefficient {self.traction_coefficient:g} too close to "
+                    "the friction limit"
+                )
         return u, v, load
+
+    def _set_driving_torque(self, load):
+        """``driving_torque = mu_t W_i r0`` from the wheel loads (8,) [N], and its generalised force."""
+        self.driving_torque = (
+            self.traction_coefficient * load.reshape(N_WHEELSETS, 2).sum(axis=1) * self.geometry.nominal_radius
+        )
+        self._drive = np.zeros(self.n_vehicle)
+        self._drive[self.spin_dofs] = self.driving_torque
+
+    def _spin_creep_stiffness(self, c):
+        """``sum f11 r^2 / V`` (4,) [N m s]: the creep moment about the axle per unit spin rate (linear law)."""
+        return (c.f11 * c.rolling_radius**2).sum(axis=1).reshape(N_WHEELSETS, 2).sum(axis=1) / self.speed
 
     def carrying_offset(self, u, v, load, rtol=1e-8, max_iterations=50):
         """Vertical offsets (8,) [m] of the wheels from state ``(u, v)`` at which the vertical

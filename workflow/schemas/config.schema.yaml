@@ -117,6 +117,8 @@ properties:
         wheel_kinematics: {enum: [fe_tread, axle_slope]}
         contact_model: {enum: [multipoint, table]}
         gyroscopic: {enum: [none, rigid, rigid_and_elastic]}
+        traction_coefficient: {type: number, minimum: 0,
+                               description: "driving torque mu_t W r0 on each wheelset's spin, W its static load (below the friction coefficient)"}
         elastic_basis:
           type: object
           additionalProperties: false
