@@ -171,6 +171,7 @@ def test_force_peaks_where_the_deviation_maximum_is_at_the_contact(inputs, table
     system, wheels, r = excited
     t, force, deviation, angle = r.t, r.force, r.deviation, r.angle
     f = passing_frequency(t, angle)
+    assert f > 0  # the angle grows rolling forward
     np.testing.assert_allclose(deviation[:, 0], wheels[0].deviation(angle[:, 0]), rtol=0, atol=1e-18)
     phase = np.angle(harmonic_fit(t, force[:, 0], f))
     assert abs(np.angle(harmonic_fit(t, deviation[:, 0], f)) - 1.0) < 1e-3
