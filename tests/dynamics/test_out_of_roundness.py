@@ -321,8 +321,9 @@ def powered(inputs):
 
 def test_traction_gives_the_mean_creep_force_of_the_driving_torque(powered):
     # the driving torque mu_t W r0 on each wheelset: the mean longitudinal creep force on its wheels
-    # is mu_t W (within 1 %; 0.3 % measured), forward on the wheels, from a negative creepage (the
-    # wheels turn faster than rolling: the angle gains on V t / r0)
+    # is mu_t W (within 1 %; 0.015 % measured, the run starts in balance), forward on the wheels,
+    # from a negative creepage (-2.5e-4: the wheels turn faster than rolling, the angle gains on
+    # V t / r0)
     built, _, ds = powered
     mu = 0.05
     W = built.wheel_load.reshape(4, 2).sum(axis=1)
