@@ -28,6 +28,7 @@ include: "workflow/rules/dynamics.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/wear.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/archive.smk"
 
@@ -45,6 +46,7 @@ rule all:
                 *SENSITIVITY_OUTPUTS,
                 *DECOMPOSITION_RUNS,
                 *VARIANT_RUNS,
+                *(WEAR_POLYGONS if WEAR else []),
             ]
         ),
         "results/figures/fig03_wheelset_bending.png",
@@ -66,6 +68,7 @@ rule all:
         "results/stability/eigen.nc",
         "results/figures/stability_root_locus.png",
         *(["results/stability/nonlinear.nc", "results/figures/stability_limit_cycles.png"] if NONLINEAR_STABILITY else []),
+        *(["results/analysis/wear.nc", *WEAR_FIGURES] if WEAR else []),
         "results/report.md",
         "results/report.html",
         "results/README.md",

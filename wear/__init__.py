@@ -3,7 +3,9 @@
 ``roughness``: the radius deviation of a wheel as harmonic orders, roughness levels in dB re 1 um;
 ``filter``: the contact filter and the order limit it sets; ``history``: the time histories of
 one contact; ``archard``: the wear laws (Archard with a wear map, T-gamma); ``distribution``: the
-wear depth per passage around the circumference and the wear step.
+wear depth per passage around the circumference and the wear step; ``loop``: the multi-timescale
+loop of dynamics records and wear steps; ``dataset``: its iterations as a dataset, and the state
+a loop resumes from.
 """
 
 from wear.archard import ArchardWear, TGammaWear, WearMap

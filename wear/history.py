@@ -100,3 +100,35 @@ class ContactHistory:
         return np.where(
             self.in_contact, np.abs(self.creep_force_x * self.creepage_x + self.creep_force_y * self.creepage_y), 0.0
         )
+
+
+RUN_VARIABLES = {
+    "normal_force": "normal_force",
+    "creepage_x": "creepage_longitudinal",
+    "creepage_y": "creepage_lateral",
+    "creep_force_x": "creep_force_longitudinal",
+    "creep_force_y": "creep_force_lateral",
+    "semi_axis_a": "contact_semi_axis_a",
+    "semi_axis_b": "contact_semi_axis_b",
+}
+"""Variables (time, wheelset, side) of a coupled run's dataset (``dynamics.simulate``) that give
+each series of a :class:`ContactHistory`; the wheel angle is the run's ``wheel_angle`` (time,
+wheelset) and the speed its ``speed`` attribute [m/s]."""
+
+
+def contact_histories(run):
+    """The :class:`ContactHistory` of every wheel of a coupled run dataset, wheelset by wheelset and
+    side by side in the dataset's order; the sample step is the run's output step."""
+    time = run["time"].values
+    dt = float(np.mean(np.diff(time)))
+    if not np.allclose(np.diff(time), dt, rtol=1e-6, atol=0):
+        raise ValueError("run: expected uniformly spaced output times")
+    histories = []
+    for wheelset in run["wheelset"].values:
+        for side in run["side"].values:
+            at = {"wheelset": wheelset, "side": side}
+            series = {name: run[var].sel(at).values.astype(float) for name, var in RUN_VARIABLES.items()}
+            series["speed"] = np.full(time.size, float(run.attrs["speed"]))
+            series["wheel_angle"] = run["wheel_angle"].sel(wheelset=wheelset).values.astype(float)
+            histories.append(ContactHistory(dt, **series))
+    return histories

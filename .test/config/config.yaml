@@ -13,6 +13,7 @@ parameters:
   vehicle: workflow/config/parameters/vehicle_huo2019.yaml
   track: workflow/config/parameters/track_zhai2004.yaml
   contact: workflow/config/parameters/contact_s1002_uic60.yaml
+  wear: workflow/config/parameters/wear_jendel2002_usfd.yaml
 
 profiles:
   wheel: workflow/resources/profiles/MBench_S1002_v3.prw
@@ -110,11 +111,43 @@ analysis:
     max_frequency: 500.0
   decomposition:                # EW-qs and the stiff floor pair of the harmonic case
     cases: [harmonic_v500]
+  wear:
+    comparison: {rigid: rw_v300, elastic: ew_v300}
+    floor: {rigid: rw_v300, elastic: ews_v300}
+    speed_series: {rigid: [rw_v300, rw_v350], elastic: [ew_v300, ew_v350]}
+    diameter_series: {rigid: [rw_v300, rw_v350], elastic: [ew_v300, ew_v350]}
+    metro: {rigid: rw_v350, elastic: ew_v350}
   figures:
     harmonic_cases: [harmonic_v500]
     passing_periods: 6
     creepage_case: harmonic_v500
     max_frequency: 500.0
+
+# the wear loop: two iterations of one-revolution records, one block each, on five cases (the
+# series reuse them: their names only are checked)
+wear:
+  law: archard
+  iterations: 2
+  block: 1
+  record_revolutions: 1
+  output_step: 2.5e-5
+  passes: 1
+  traction_coefficient: 0.03
+  max_order: 20
+  filter_min_level: -3.0
+  points: 512
+  initial: {source: levels, level: 0.0, seed: 15}
+  step: {max_fraction: 0.2, amplitude_floor: 1.0e-7, max_step: 2.0e+6}
+  rim_allowance: 0.03
+  distribution: {band_width: null, patch_shape: hertz}
+  excitation: {type: harmonic, wavelength: 1.0, amplitude: 0.0}
+  wheelset_mass: vehicle
+  cases:
+    rw_v300: {speed_kmh: 300.0, model: rigid}
+    ew_v300: {speed_kmh: 300.0, model: elastic}
+    ews_v300: {speed_kmh: 300.0, model: elastic_stiff}
+    rw_v350: {speed_kmh: 350.0, model: rigid}
+    ew_v350: {speed_kmh: 350.0, model: elastic}
 
 # linear stability at three speeds (rule compute_stability), nonlinear at two (compute_nonlinear_stability)
 stability:

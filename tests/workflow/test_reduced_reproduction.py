@@ -35,9 +35,17 @@ EXPECTED = {
     "analysis/harmonic.nc": {"vertical_force_difference", "vertical_force_psd", "difference_amplitude"},
     "analysis/white_noise.nc": {"lateral_force_psd", "vertical_force_psd_band", "peak_frequency"},
     "analysis/sweep.nc": {"difference_amplitude", "bending_amplitude", "passing_frequency"},
+    "analysis/wear.nc": {"growth_rate", "growth_rate_se", "level", "rotation_frequency", "dominant_frequency"},
+    **{
+        f"wear/{case}/polygon.nc": {"amplitude", "roughness_level", "growth_rate", "radius_deviation", "distance"}
+        for case in CONFIG["wear"]["cases"]
+    },
 }
 RUN_CASES = [*CONFIG["cases"], *(f"sweep_v{speed}" for speed in CONFIG["sweep"]["speeds_kmh"])]
-FIGURES = re.findall(r'"results/figures/(\w+)\.png"', (REPOSITORY / "Snakefile").read_text())
+FIGURES = [
+    *re.findall(r'"results/figures/(\w+)\.png"', (REPOSITORY / "Snakefile").read_text()),
+    *re.findall(r'"results/figures/(\w+)\.png"', (REPOSITORY / "workflow" / "rules" / "wear.smk").read_text()),
+]
 
 
 def snakemake(root, *args):
@@ -101,6 +109,11 @@ def test_figures_and_reports_are_written(reduced):
     # the stability section has the nonlinear and quasi-linear lines of results/stability/nonlinear.nc
     assert "- nonlinear critical speed (offsets" in report or "- nonlinear stability (offsets" in report
     assert "- quasi-linear (critical speed at the equivalent conicity)" in report
+    # the wear section: a row per wear case, the comparison beside its floor
+    assert "## Polygonal wear of the wheels (beyond the study)" in report
+    for case in CONFIG["wear"]["cases"]:
+        assert f"| {case} |" in report, case
+    assert "- floor (EW with bending modes x50) - RW" in report
     assert (results / "report.html").read_text().lstrip().startswith("<")
     readme = (results / "README.md").read_text()
     for name in EXPECTED:
@@ -113,7 +126,7 @@ def test_native_report_builds_with_the_captions(reduced):
     run = snakemake(root, "--report", "results/snakemake_report.html")
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
     html = (results / "snakemake_report.html").read_text()
-    for category in ("FE", "Contact", "Track", "Study figures", "Sweep"):
+    for category in ("FE", "Contact", "Track", "Study figures", "Sweep", "Wear"):
         assert f'"{category}"' in html, category
     for figure in FIGURES:
         assert f"{figure}.png" in html, figure

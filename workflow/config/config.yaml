@@ -10,6 +10,7 @@ parameters:
   vehicle: workflow/config/parameters/vehicle_huo2019.yaml
   track: workflow/config/parameters/track_zhai2004.yaml
   contact: workflow/config/parameters/contact_s1002_uic60.yaml
+  wear: workflow/config/parameters/wear_jendel2002_usfd.yaml   # wear laws of the wear loop (config wear)
 
 profiles:
   wheel: workflow/resources/profiles/MBench_S1002_v3.prw
@@ -267,6 +268,13 @@ analysis:
       # the rigid-body mass and inertias of the FE wheelset whose modes are used (1168 kg bare)
       # in place of the vehicle set's 2200 kg: the tolerance on their difference is lifted
       consistent_mass: {wheelset_mass: fe, wheelset_mass_tolerance: 1.0}
+  # the wear loop's comparisons (rule analyse_wear; names are cases of config wear.cases)
+  wear:
+    comparison: {rigid: rw_v300, elastic: ew_v300}
+    floor: {rigid: rw_v300, elastic: ews_v300}        # EW with its bending modes x50: the difference must vanish
+    speed_series: {rigid: [rw_v250, rw_v300, rw_v350], elastic: [ew_v250, ew_v300, ew_v350]}
+    diameter_series: {rigid: [rw_v300, rw_d880, rw_d840], elastic: [ew_v300, ew_d880, ew_d840]}
+    metro: {rigid: rw_metro, elastic: ew_metro}
   figures:
     harmonic_cases: [harmonic_v200, harmonic_v300, harmonic_v400, harmonic_v500]
     passing_periods: 6                   # time histories: the last 6 passing periods (6 wavelengths of track)
@@ -296,3 +304,54 @@ sensitivity:
   cases: [harmonic_v200, harmonic_v300, harmonic_v400, harmonic_v500]
   reference_cases: [harmonic_v200, harmonic_v300]    # below this set's resonance
   resonance_cases: [harmonic_v400]                   # v / lambda = 94.2 Hz, 1.6 % above 92.7 Hz
+
+# Polygonal wear of the wheels (rules wear_block, join_wear_blocks, analyse_wear; target `wear`):
+# the multi-timescale loop of wear.loop. Each iteration runs the coupled model over
+# record_revolutions whole wheel revolutions after dynamics.lead_in, with the eight wheels'
+# out-of-roundness (orders 1..max_order, seen through the contact filter) and random wheel angles,
+# distributes the wear of the records around each circumference and applies it over one adaptive
+# wear step; blocks of `block` iterations are one rule each (an interrupted loop resumes with the
+# block it was in). Perfectly smooth rails: the wheels' own out-of-roundness and the sleepers are
+# the excitation.
+wear:
+  law: archard                # archard (Jendel wear map) | tgamma (USFD T-gamma function) | none (wear switched off)
+  iterations: 12
+  block: 4                    # iterations per rule
+  record_revolutions: 6       # whole wheel revolutions of output per record
+  output_step: 2.5e-5         # s between samples of a record (2 mm at 300 km/h; a multiple of the time step)
+  passes: 1                   # records per iteration, each from its own random wheel angles
+  # driving torque per wheelset / (axle load x r0): the mean longitudinal creepage of a powered
+  # axle at constant speed, without which a tangent track wears only through the fluctuating
+  # creepages (assumed: 0.03 ~ 4.5 kN per 140 kN axle, the running resistance of a high-speed
+  # train near 300 km/h shared over its powered axles)
+  traction_coefficient: 0.03
+  max_order: 40
+  filter_min_level: -3.0      # dB: max_order must keep the contact filter (wear.filter) at or above this
+  points: 2048                # wear grid around the circumference
+  initial: {source: levels, level: 0.0, seed: 15}   # dB re 1 um rms at every order, phases seeded per wheel
+  step:
+    max_fraction: 0.2         # largest change of any order's amplitude per step
+    amplitude_floor: 1.0e-7   # m: orders below it may change by max_fraction of it
+    max_step: 2.0e+6          # m, 2000 km
+  rim_allowance: 0.03         # m of radius a wheel may lose (920 mm new, 860 mm at its limit: assumed)
+  distribution: {band_width: null, patch_shape: hertz}   # null: each sample's patch width 2b
+  excitation: {type: harmonic, wavelength: 1.0, amplitude: 0.0}   # perfectly smooth rails
+  wheelset_mass: vehicle      # the vehicle set's rigid-body wheelset, as the study's cases
+  # (a) RW vs EW at 300 km/h, 920 mm; the floor pair: EW with its bending modes x50 (elastic_stiff),
+  # where the bending dynamics vanish; (b) speeds 250/300/350; (c) diameters 920/880/840 mm;
+  # (d) a metro-style case: 70 km/h, 840 mm wheels, on this vehicle, track and wheelset (the
+  # pipeline has no metro parameter sets)
+  cases:
+    rw_v300: {speed_kmh: 300.0, model: rigid}
+    ew_v300: {speed_kmh: 300.0, model: elastic}
+    ews_v300: {speed_kmh: 300.0, model: elastic_stiff}
+    rw_v250: {speed_kmh: 250.0, model: rigid}
+    ew_v250: {speed_kmh: 250.0, model: elastic}
+    rw_v350: {speed_kmh: 350.0, model: rigid}
+    ew_v350: {speed_kmh: 350.0, model: elastic}
+    rw_d880: {speed_kmh: 300.0, model: rigid, wheel_diameter: 0.88}
+    ew_d880: {speed_kmh: 300.0, model: elastic, wheel_diameter: 0.88}
+    rw_d840: {speed_kmh: 300.0, model: rigid, wheel_diameter: 0.84}
+    ew_d840: {speed_kmh: 300.0, model: elastic, wheel_diameter: 0.84}
+    rw_metro: {speed_kmh: 70.0, model: rigid, wheel_diameter: 0.84}
+    ew_metro: {speed_kmh: 70.0, model: elastic, wheel_diameter: 0.84}

@@ -47,6 +47,7 @@ if not use_archive():
             sensitivity_elastic=SENSITIVITY_OUTPUTS[1:],
             extra_runs=ARCHIVE_EXTRA_RUNS,
             stability=ARCHIVE_STABILITY,
+            wear=WEAR_POLYGONS if WEAR else [],
         output:
             manifest="results/archive/MANIFEST.sha256",
             library="results/archive/LIBRARY.sha256",
@@ -60,6 +61,7 @@ if not use_archive():
                 *(path.replace("results/", "results/archive/", 1) for path in SENSITIVITY_OUTPUTS),
                 *(path.replace("results/", "results/archive/", 1) for path in ARCHIVE_EXTRA_RUNS),
                 *(path.replace("results/", "results/archive/", 1) for path in ARCHIVE_STABILITY),
+                *(path.replace("results/", "results/archive/", 1) for path in (WEAR_POLYGONS if WEAR else [])),
             ],
         params:
             library=library_source("build_archive.py"),

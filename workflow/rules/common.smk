@@ -231,6 +231,7 @@ ARCHIVED_STAGES = (
     "results/track/",
     "results/contact/",
     "results/dynamics/",
+    "results/wear/",
     "results/stability/",
 )
 
@@ -349,7 +350,8 @@ def result_datasets(wildcards):
         runs = [run for run in runs if f"{ARCHIVE}/{run.removeprefix('results/')}" in archive_manifest()]
     return {
         "stages": stage_input(
-            ["results/fem/wheelset_modes.nc", "results/fem/track_modes.nc", "results/contact/geometry.nc", "results/track/receptance.nc"]
+            ["results/fem/wheelset_modes.nc", "results/fem/track_modes.nc", "results/contact/geometry.nc", "results/track/receptance.nc",
+             *(WEAR_POLYGONS if WEAR else [])]
         ),
         "runs": stage_input(runs),
         "analysis": [
@@ -359,5 +361,39 @@ def result_datasets(wildcards):
             *(["results/analysis/decomposition.nc"] if DECOMPOSITION else []),
             *(["results/analysis/variants.nc"] if VARIANTS else []),
             *(["results/analysis/wheelset_sensitivity.nc"] if SENSITIVITY_CASES else []),
+            *(["results/analysis/wear.nc"] if WEAR else []),
         ],
     }
+
+
+# the wear loop (rules in wear.smk)
+def wear_blocks(case):
+    """Block datasets of a wear case, in order (config wear.iterations / wear.block)."""
+    n_blocks = -(-config["wear"]["iterations"] // config["wear"]["block"])
+    return [f"results/wear/{case}/blocks/{block}.nc" for block in range(n_blocks)]
+
+
+def wear_block_inputs(wildcards):
+    """Parameter sets, profiles, the wheelset modes and the block before (block > 0)."""
+    inputs = {
+        "vehicle": parameter_file("vehicle"),
+        "track": parameter_file("track"),
+        "contact": parameter_file("contact"),
+        "wheelset": parameter_file("wheelset"),
+        "wear": parameter_file("wear"),
+        "wheel": config["profiles"]["wheel"],
+        "rail": config["profiles"]["rail"],
+        "wheelset_modes": "results/fem/wheelset_modes.nc",
+    }
+    block = int(wildcards.block)
+    if block > 0:
+        inputs["previous"] = f"results/wear/{wildcards.case}/blocks/{block - 1}.nc"
+    return inputs
+
+
+def wear_case(wildcards):
+    """Config block of a wear case (config wear.cases)."""
+    cases = config.get("wear", {}).get("cases", {})
+    if wildcards.case not in cases:
+        raise ValueError(f"unknown wear case '{wildcards.case}': expected one of {sorted(cases)} (config wear.cases)")
+    return cases[wildcards.case]

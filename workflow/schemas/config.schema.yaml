@@ -12,6 +12,7 @@ properties:
       vehicle: {type: string, pattern: "\\.yaml$"}
       track: {type: string, pattern: "\\.yaml$"}
       contact: {type: string, pattern: "\\.yaml$"}
+      wear: {type: string, pattern: "\\.yaml$", description: "wear laws of the wear loop (config wear)"}
   profiles:
     type: object
     required: [wheel, rail]
@@ -167,6 +168,17 @@ properties:
           wheelset: {type: integer, minimum: 1, maximum: 4}
           side: {enum: [left, right]}
       receptance_position: {enum: [above_sleeper, mid_span]}
+      wear:
+        type: object
+        description: "comparisons of the wear loop's cases (rule analyse_wear)"
+        required: [comparison, floor, speed_series, diameter_series, metro]
+        additionalProperties: false
+        properties:
+          comparison: {type: object, required: [rigid, elastic], additionalProperties: false, properties: {rigid: {type: string}, elastic: {type: string}}}
+          floor: {type: object, required: [rigid, elastic], additionalProperties: false, properties: {rigid: {type: string}, elastic: {type: string}}}
+          speed_series: {type: object, required: [rigid, elastic], additionalProperties: false, properties: {rigid: {type: array, items: {type: string}, minItems: 2}, elastic: {type: array, items: {type: string}, minItems: 2}}}
+          diameter_series: {type: object, required: [rigid, elastic], additionalProperties: false, properties: {rigid: {type: array, items: {type: string}, minItems: 2}, elastic: {type: array, items: {type: string}, minItems: 2}}}
+          metro: {type: object, required: [rigid, elastic], additionalProperties: false, properties: {rigid: {type: string}, elastic: {type: string}}}
       harmonic:
         type: object
         required: [cases, psd, peaks, max_frequency, passing_harmonics]
@@ -261,6 +273,60 @@ properties:
           wavelength: {type: number, exclusiveMinimum: 0}
           amplitude: {type: number, exclusiveMinimum: 0}
       resonance_case: {type: string}
+  wear:
+    type: object
+    description: "polygonal wear loop (rules wear_block, join_wear_blocks, analyse_wear)"
+    required: [law, iterations, block, record_revolutions, output_step, passes, traction_coefficient, max_order,
+               filter_min_level, points, initial, step, rim_allowance, distribution, excitation, wheelset_mass, cases]
+    additionalProperties: false
+    properties:
+      law: {enum: [archard, tgamma, none]}
+      iterations: {type: integer, minimum: 1}
+      block: {type: integer, minimum: 1}
+      record_revolutions: {type: integer, minimum: 1}
+      output_step: {type: number, exclusiveMinimum: 0}
+      passes: {type: integer, minimum: 1}
+      traction_coefficient: {type: number, minimum: 0, maximum: 0.3}
+      max_order: {type: integer, minimum: 1}
+      filter_min_level: {type: number, exclusiveMaximum: 0}
+      points: {type: integer, minimum: 16}
+      initial:
+        type: object
+        required: [source]
+        additionalProperties: false
+        properties:
+          source: {enum: [none, levels, file]}
+          level: {type: number}
+          seed: {type: integer, minimum: 0}
+          path: {type: string}
+      step:
+        type: object
+        required: [max_fraction, amplitude_floor, max_step]
+        additionalProperties: false
+        properties:
+          max_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
+          amplitude_floor: {type: number, exclusiveMinimum: 0}
+          max_step: {type: number, exclusiveMinimum: 0}
+      rim_allowance: {type: number, exclusiveMinimum: 0}
+      distribution:
+        type: object
+        required: [band_width, patch_shape]
+        additionalProperties: false
+        properties:
+          band_width: {type: [number, "null"], exclusiveMinimum: 0}
+          patch_shape: {enum: [hertz, uniform]}
+      excitation: {type: object, required: [type]}
+      wheelset_mass: {enum: [fe, vehicle]}
+      cases:
+        type: object
+        additionalProperties:
+          type: object
+          required: [speed_kmh, model]
+          additionalProperties: false
+          properties:
+            speed_kmh: {type: number, exclusiveMinimum: 0}
+            model: {enum: [rigid, elastic, elastic_stiff]}
+            wheel_diameter: {type: number, exclusiveMinimum: 0.5, exclusiveMaximum: 1.5}
   use_archive: {enum: [true, false, "true", "false"]}   # --config use_archive=true passes a string
   sensitivity:
     type: object

@@ -42,6 +42,7 @@ COPIED = {
 TRACK_MODES = "fem/track_modes.nc"
 RUN = "dynamics/{case}/{model}.nc"
 STABILITY = "stability/{name}"
+WEAR = "wear/{case}/polygon.nc"
 SENSITIVITY_MODES = "fem/wheelset_sensitivity/wheelset_modes.nc"
 SENSITIVITY_RUN = "dynamics/wheelset_sensitivity/{case}/elastic.nc"
 EXTRA_RUN_VARIABLES = ("vertical_force", "wheel_contact_y", "modal_coordinate")
@@ -239,7 +240,17 @@ def force_of_channel(source, channel):
 
 
 def main(
-    inputs, runs, root, selection, channel, log_path, parameter_sets=(), sensitivity=None, extra_runs=None, stability=()
+    inputs,
+    runs,
+    root,
+    selection,
+    channel,
+    log_path,
+    parameter_sets=(),
+    sensitivity=None,
+    extra_runs=None,
+    stability=(),
+    wear=(),
 ):
     """Write the archive under ``root``.
 
@@ -248,7 +259,8 @@ def main(
     ``sensitivity``: ``{"wheelset_modes": path, "elastic": {case: path}}`` or None;
     ``extra_runs``: ``{case: {model: path}}`` of the decomposition's EW-qs and stiff-pair runs and
     the model variants' runs, or None; ``stability``: paths of the stability datasets
-    (``results/stability/*.nc``), copied whole.
+    (``results/stability/*.nc``) and ``wear`` those of the wear loop (``results/wear/{case}/polygon.nc``),
+    copied whole.
     """
     logging.basicConfig(filename=log_path, level=logging.INFO, format="%(asctime)s %(message)s", force=True)
     root = Path(root)
@@ -259,6 +271,10 @@ def main(
         written.append(target)
     for path in stability:
         target = root / STABILITY.format(name=Path(path).name)
+        atomic_write(target, lambda tmp, source=path: shutil.copyfile(source, tmp))
+        written.append(target)
+    for path in wear:
+        target = root / WEAR.format(case=Path(path).parent.name)
         atomic_write(target, lambda tmp, source=path: shutil.copyfile(source, tmp))
         written.append(target)
     for path in parameter_sets:  # pipeline-written parameter sets, byte copies in the same layout
@@ -284,6 +300,8 @@ def main(
     for path in stability:
         sources[STABILITY_RULE[Path(path).name]] = [path]
     sources["simulate_coupled"] = [path for case in selection for path in runs[case].values()]
+    if wear:
+        sources["wear_block"] = list(wear)  # each polygon carries its blocks' library source
     if sensitivity is not None:
         written += archive_sensitivity(root, sensitivity, channel)
         sources["compute_wheelset_modes"].append(sensitivity["wheelset_modes"])
@@ -333,4 +351,5 @@ if __name__ == "__main__":  # true when Snakemake runs the script; false on impo
             else None,
             extra_runs=extra_runs(list(sm.input.extra_runs)),
             stability=list(sm.input.stability),
+            wear=list(sm.input.wear),
         )

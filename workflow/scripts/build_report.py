@@ -44,6 +44,7 @@ AGREEMENT = 0.2
 """Relative deviation from the study's value within which a row says "agrees" (20 %)."""
 REPORT_INPUTS = (
     "harmonic",
+    "wear",
     "white_noise",
     "decomposition",
     "variants",
@@ -634,6 +635,74 @@ def stability_section(runs, nonlinear=None, target_kmh=None):
     return [*lines, ""]
 
 
+FIELD_ORDERS = {
+    "high-speed": "orders 10-30 dominant, wavelengths 90-288 mm, the most severe 100-178 mm (30 500 wheels of "
+    "Chinese high-speed lines, 2011-2020)",
+    "metro": "orders 6-8 at 50-70 Hz at 65-75 km/h, and 9th-order polygons meeting the first bending",
+}
+"""Field observations of polygonal wear the wear loop is compared with (the issue's statistics)."""
+
+
+def _dominant(wear, case):
+    c = wear.sel(case=case)
+    n = int(c["dominant_order"])
+    return n, float(c["dominant_frequency"]), float(c["dominant_growth_rate"]), float(c["growth_rate_se"].sel(order=n))
+
+
+def wear_section(wear):
+    """Lines on the wear loop (``results/analysis/wear.nc``): the dominant order of each case, the
+    RW-EW comparison beside its floor, the constant-frequency test and the field orders."""
+    first = wear["case"].values[0]
+    distance = float(np.nanmax(wear["distance"].sel(case=first))) / 1e3
+    lines = [
+        "## Polygonal wear of the wheels (beyond the study)",
+        "",
+        f"Wear loop (rules wear_block, analyse_wear): {wear.sizes['iteration'] - 1} iterations per case, "
+        f"{distance:.0f} km of running in case {first}; growth rates in dB of roughness level per 1000 km, mean over "
+        "the iterations and the eight wheels ± standard error. Orders meeting the wheelset's first bending: "
+        "f_bend / f_rot.",
+        "",
+        "| case | model | speed [km/h] | wheel [mm] | f_rot [Hz] | f_bend / f_rot | dominant order | "
+        "n f_rot [Hz] | growth [dB/1000 km] |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for case in wear["case"].values:
+        c = wear.sel(case=case)
+        n, f, g, se = _dominant(wear, case)
+        bend = float(c["marked_order"].sel(marker="wheelset first bending"))
+        lines.append(
+            f"| {case} | {c['model'].item()} | {float(c['speed']) * 3.6:.0f} | {2e3 * float(c['wheel_radius']):.0f} | "
+            f"{float(c['rotation_frequency']):.2f} | {bend:.1f} | {n} | {f:.0f} | {g:.3g} ± {se:.2g} |"
+        )
+    lines.append("")
+    for key, what in (("comparison", "EW - RW"), ("floor", "floor (EW with bending modes x50) - RW")):
+        d, e = wear[f"{key}_difference"], wear[f"{key}_difference_se"]
+        k = int(np.nanargmax(np.abs(d.values)))
+        lines.append(
+            f"- {what} ({wear.attrs[f'{key}_cases']}): largest difference of growth {float(d[k]):.3g} ± "
+            f"{float(e[k]):.2g} dB/1000 km at order {int(wear['order'][k])}; "
+            f"{int((np.abs(d) > 2 * e).sum())} of {d.size} orders differ by more than two standard errors"
+        )
+    for model in ("rigid", "elastic"):
+        cases = wear.attrs[f"speed_series_{model}"].split(", ")
+        f = np.array([_dominant(wear, c)[1] for c in cases])
+        n = [_dominant(wear, c)[0] for c in cases]
+        speeds = ", ".join(f"{float(wear['speed'].sel(case=c)) * 3.6:.0f}" for c in cases)
+        lines.append(
+            f"- constant-frequency law, {model} ({speeds} km/h): dominant orders {n}, n f_rot = "
+            f"{', '.join(f'{x:.0f}' for x in f)} Hz (spread {100 * (f.max() - f.min()) / f.mean():.0f} % of the mean)"
+        )
+    lines += [
+        f"- field, high-speed: {FIELD_ORDERS['high-speed']}; field, metro: {FIELD_ORDERS['metro']}",
+        "- limits: tangent track with perfectly smooth rails, a constant traction coefficient, Archard wear of "
+        "the patch as a whole (mean pressure, rigid slip), one wheel profile across the tread, the wear "
+        "of each record scaled to the wear step, the wheelset's own FE modes at every diameter; the metro-style "
+        "case runs this high-speed vehicle, track and wheelset at metro speed and wheel size",
+        "",
+    ]
+    return lines
+
+
 def build(inputs, runs, settings, config, figures, parameters, report_dir):
     """Markdown text of the report."""
     with xr.open_dataset(inputs["harmonic"]) as ds:
@@ -689,6 +758,10 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
     if "nonlinear_stability" in inputs:
         with xr.open_dataset(inputs["nonlinear_stability"]) as ds:
             nonlinear = ds.load()
+    wear_lines = []
+    if "wear" in inputs:
+        with xr.open_dataset(inputs["wear"]) as ds:
+            wear_lines = wear_section(ds.load())
     now = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
     source = "results/archive/ (use_archive)" if "results/archive/" in str(inputs["wheelset_modes"]) else "results/"
     lines = [
@@ -711,6 +784,7 @@ def build(inputs, runs, settings, config, figures, parameters, report_dir):
         *variant_lines,
         *sensitivity_lines,
         *stability_section(runs, nonlinear, stability_target(config)),
+        *wear_lines,
         "## Figures",
         "",
         *figure_section(figures, report_dir),
