@@ -78,6 +78,10 @@ def _zhai_update(u, v, a, a_prev, dt, psi, phi, n_second):
         v[i] += va * a[i] - vp * a_prev[i]
 
 
+CHECK_EVERY = 100
+"""Default steps between two instability checks of :func:`integrate` (and its ``remap`` calls)."""
+
+
 class NumericalInstabilityError(RuntimeError):
     """A state value became NaN/inf or exceeded the displacement bound.
 
@@ -476,11 +480,12 @@ def integrate(
     callback=None,
     dof_names=None,
     max_displacement=None,
-    check_every=100,
+    check_every=CHECK_EVERY,
     omega_max=None,
     progress=False,
     first_order=0,
     implicit_damping=False,
+    remap=None,
 ):
     """Integrate ``u'' = acceleration(t, u, u')`` over ``t_span`` with Zhai's method.
 
@@ -525,6 +530,12 @@ def integrate(
     implicit_damping : bool
         ``acceleration`` returns ``(a, solve)`` and its damping is stepped implicitly
         (:class:`ZhaiIntegrator`, module docstring "Implicit damping").
+    remap : callable, optional
+        ``remap(t, u, v, a, a_prev) -> bool``: a linear change of the state's coordinates (e.g. a
+        track section moving with the vehicle, :class:`dynamics.track.window.TrackWindow`),
+        applied in place to the displacement, the velocity and the two accelerations that the
+        next step uses, True if it changed them. Called at each check once the state passed it,
+        so that the replay after a failed check starts from a state in the coordinates in force.
 
     Returns
     -------
@@ -597,6 +608,8 @@ def integrate(
                             _raise_instability(solver, bad, dof_names, max_displacement)
                     solver.restore(detected)  # replay did not reproduce: report the detection
                     _raise_instability(solver, _find_bad_value(solver, max_displacement), dof_names, max_displacement)
+                if remap is not None:
+                    remap(solver.t, solver.u, solver.v, solver.a, solver.a_prev)
                 good = solver.snapshot()
             if n % stride == 0:
                 record(n // stride)

@@ -27,7 +27,7 @@ from dynamics.contact.model import centred_contact, contact_tangent_stiffness
 from dynamics.contact.multipoint import MultiPointContact
 from dynamics.excitation import SampledIrregularity, excitation_from_config
 from dynamics.gyroscopic import gyroscopic_coefficients
-from dynamics.integrate import check_time_step, integrate
+from dynamics.integrate import CHECK_EVERY, check_time_step, integrate
 from dynamics.stability import (
     GROWTH_FACTOR,
     GROWTH_RATE_LIMIT,
@@ -36,7 +36,8 @@ from dynamics.stability import (
     lateral_growth,
 )
 from dynamics.system import SIDE_SIGN, CoupledSystem, RailGeometry
-from dynamics.track import Track, n_sleepers_for_length, required_length
+from dynamics.track import Track, TrackWindow, n_sleepers_for_length, required_length, window_size
+from dynamics.track.window import DEFAULT_SHIFT
 from dynamics.vehicle import GYROSCOPIC_OPTIONS, N_WHEELSETS, Vehicle
 from dynamics.wheelset import ElasticWheelset, RigidWheelset
 
@@ -94,6 +95,8 @@ class BuiltCase:
     creep_damping: str = "implicit"
     """``implicit``: the lateral creep damping stepped implicitly (:data:`EXPLICIT_CREEP_FRACTION`);
     ``explicit``: all of the acceleration explicit."""
+    window: TrackWindow | None = None
+    """The moving track section (``dynamics.track_window``), None for the full-length one."""
 
 
 WHEELSET_MODELS = {
@@ -127,6 +130,11 @@ WHEEL_KINEMATICS = ("fe_tread", "axle_slope")
 """How an elastic wheelset moves its wheels (:mod:`dynamics.wheelset`): with the FE tread motion
 at the nominal contact point, or rigid and perpendicular to the axle (the study's assumption).
 A case's ``wheel_kinematics``, else ``dynamics.wheel_kinematics``, else ``axle_slope``."""
+
+
+OUTPUT_DTYPES = ("float64", "float32")
+"""Precision of the recorded samples (``dynamics.output_dtype``, default float64): float32 halves
+the output's memory (60 s at 4 kHz: about 0.9 KiB per sample instead of 1.8), to 7 digits."""
 
 
 CONTACT_MODELS = ("multipoint", "table")
@@ -532,12 +540,27 @@ def build(
             )
         length = settings["track_length"]
     n_sleepers = n_sleepers_for_length(length, track_values["sleeper_spacing"])
+    section_length = (n_sleepers + 1) * track_values["sleeper_spacing"]  # the excitation's, windowed or not
+    window, shift_bays = settings.get("track_window"), None
+    if window is not None:  # a section of fixed length moving with the vehicle (dynamics.track.window)
+        try:
+            n_sleepers, shift_bays = window_size(
+                window,
+                settings.get("track_window_shift", DEFAULT_SHIFT),
+                track_values["sleeper_spacing"],
+                vehicle_length=2 * (lc + lt),
+                end_margin=margin,
+                travel=speed * dt * CHECK_EVERY,
+            )
+        except ValueError as exc:
+            raise CaseError(f"case '{case_name}': {exc}") from None
     track = Track(
         track_values,
         n_sleepers,
         settings["track_modes_per_bay"] * (n_sleepers + 1),
         timoshenko_branches=settings.get("timoshenko_branches", "both"),
     )
+    track_window = None if shift_bays is None else TrackWindow(track, shift_bays, margin)
 
     excitation_settings = dict(case["excitation"])
     if excitation_settings.get("type") == "harmonic" and excitation_settings.get("wavelength") == "first_bending":
@@ -547,7 +570,7 @@ def build(
         f_bend = float(wheelset_modes["frequency"].values[labels.index("first_bending_vertical")])
         excitation_settings["wavelength"] = speed / f_bend
     start = margin + lc + lt
-    excitation = excitation_from_config(excitation_settings, speed, track.length)
+    excitation = excitation_from_config(excitation_settings, speed, section_length)
     # the wheels run from the rear one's start to the front one's end (one step of rounding more)
     first, last = margin, start + lc + lt + speed * (lead_in + duration + dt)
     covered = (excitation.distance[0], excitation.distance[-1]) if isinstance(excitation, SampledIrregularity) else None
@@ -630,6 +653,7 @@ def build(
         modal_frequency_factor=factor,
         contact_model=contact_model,
         creep_damping=creep_damping,
+        window=track_window,
     )
 
 
@@ -640,7 +664,7 @@ def run(built, settings, *, progress=False):
     n_lead = int(round(built.lead_in / dt))
     n_total = n_lead + int(round(built.duration / dt))
     n_lead = (n_lead // stride) * stride
-    records = _Records((n_total - n_lead) // stride + 1)
+    records = _Records((n_total - n_lead) // stride + 1, settings.get("output_dtype", "float64"))
 
     def store(t, u, v, a):
         if t >= n_lead * dt - 0.5 * dt:
@@ -673,6 +697,14 @@ def run(built, settings, *, progress=False):
     # 1 m or rad bounds a runaway; the spin-perturbation angles are cyclic and drift freely
     # wherever the mean rolling radius differs from r0 (a wheelset off centre, hunting)
     bound = np.where([name.endswith(".spin") for name in names], np.inf, 1.0)
+    remap = None
+    if built.window is not None:  # the track section moves on with the rear wheel
+        built.window.reset()
+        ts = system.track_slice
+
+        def remap(t, u, v, a, a_prev):
+            return built.window.follow(system.positions(t).min(), (u[ts], v[ts], a[ts], a_prev[ts]))
+
     try:
         integrate(
             acceleration,
@@ -689,10 +721,14 @@ def run(built, settings, *, progress=False):
             progress=progress,
             first_order=system.n_first_order,
             implicit_damping=implicit,
+            remap=remap,
         )
     except ContactTableExit as exc:
         raise ContactTableExit(_contact_exit_message(failure, records, exc)) from exc.__cause__
-    return _dataset(built, records, stride * dt)
+    ds = _dataset(built, records, stride * dt)
+    if built.window is not None:
+        ds.attrs.update(track_window_shift=built.window.shift, track_window_shifts=built.window.shifts)
+    return ds
 
 
 def _contact_exit_message(failure, records, exc):
@@ -713,14 +749,20 @@ def _contact_exit_message(failure, records, exc):
 
 class _Records:
     """Output samples of a run in arrays allocated for ``capacity`` samples at the first one: the
-    run's memory grows with its output, not with a Python object per sample."""
+    run's memory grows with its output, not with a Python object per sample. ``dtype`` of the
+    samples (``dynamics.output_dtype``); the time stays float64."""
 
-    def __init__(self, capacity):
-        self.capacity, self.count, self.arrays = capacity, 0, None
+    def __init__(self, capacity, dtype="float64"):
+        if dtype not in OUTPUT_DTYPES:
+            raise CaseError(f"dynamics.output_dtype: expected one of {OUTPUT_DTYPES}, got {dtype!r}")
+        self.capacity, self.count, self.arrays, self.dtype = capacity, 0, None, dtype
 
     def append(self, sample):
         if self.arrays is None:
-            self.arrays = {k: np.empty((self.capacity,) + np.shape(v)) for k, v in sample.items()}
+            self.arrays = {
+                k: np.empty((self.capacity,) + np.shape(v), dtype="float64" if k == "time" else self.dtype)
+                for k, v in sample.items()
+            }
         for name, value in sample.items():
             self.arrays[name][self.count] = value
         self.count += 1

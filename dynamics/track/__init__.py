@@ -24,6 +24,8 @@ Modules (each imports only those above it)
   interface used by the coupled system;
 * :mod:`~dynamics.track.receptance`: :func:`point_receptance`, :func:`point_receptance_matrix`
   and the closed-form estimates :func:`pinned_pinned_frequency`, :func:`lumped_frequencies`;
+* :mod:`~dynamics.track.window`: :class:`TrackWindow`, a section of fixed length moving with the
+  vehicle by whole sleeper bays (the state remapped), and its size (:func:`window_size`);
 * :mod:`~dynamics.track.rigid`: :class:`RigidTrack`, a rigid track with the same interface;
 * :mod:`~dynamics.track.lumped`: :class:`LumpedRails`, the track's lateral and roll point
   stiffness, damping and mass lumped under each wheelset, with the same interface (linear
@@ -55,6 +57,7 @@ from dynamics.track.receptance import (
     point_receptance_matrix,
 )
 from dynamics.track.rigid import RigidTrack
+from dynamics.track.window import TrackWindow, window_size
 
 __all__ = [
     "SIDES",
@@ -64,6 +67,7 @@ __all__ = [
     "TRACK_KEYS",
     "RigidTrack",
     "Track",
+    "TrackWindow",
     "check_track_values",
     "lumped_frequencies",
     "n_sleepers_for_length",
@@ -74,4 +78,5 @@ __all__ = [
     "required_length",
     "timoshenko_blocks",
     "timoshenko_lower_branch",
+    "window_size",
 ]

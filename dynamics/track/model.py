@@ -75,6 +75,9 @@ Interface (used by the coupled system)
   blocks of ``K`` in the sleeper sine basis, O(n + N) memory);
 * ``static_deflection(x, side, Fz, Fy=0, Mx=0)`` -> ``u`` with ``K u = f``, by
   ``static_solver()`` (matrix-free conjugate gradients);
+* ``origin`` [m]: the position of the section's left end in the positions ``x`` that
+  ``rail_state_at``, ``point_inverse_mass`` and ``contact_load`` take (0; a moving section,
+  :class:`~dynamics.track.window.TrackWindow`, moves it);
 * ``rail_state_at(x, side, u, v)`` -> ``(z, y, phi, z_dot, y_dot, phi_dot)`` of the rail axis;
 * ``point_inverse_mass(x, side)`` -> ``(3, points, points)``: the Gram matrix ``A A^T`` of the
   sampling ``A`` of ``rail_state_at`` (the rail modes' inverse mass at the points);
@@ -277,6 +280,7 @@ class Track:
         self._max_frequency = None
         self._sampling_key = None
         self._sampling = None
+        self.origin = 0.0
 
     # ------------------------------------------------------------------ rail <-> sleepers
     def at_sleepers(self, Q):
@@ -481,15 +485,18 @@ class Track:
         """
         x = np.atleast_1d(np.asarray(x, dtype=float))
         side_array = np.asarray(side)
-        # keys by value: the bytes (and shape, type) of the positions and of the sides
-        x_key = (x.shape, x.tobytes())
+        # keys by value: the bytes (and shape, type) of the positions and of the sides, the origin
+        x_key = (x.shape, x.tobytes(), self.origin)
         side_key = (side_array.shape, side_array.dtype.str, side_array.tobytes())
         key = self._sampling_key
         same_side = key is not None and key[1] == side_key and key[0][0] == x.shape
         if same_side and key[0] == x_key:
             return self._sampling
+        if self.origin:
+            x = x - self.origin
         if x.size and not (x.min() >= 0.0 and x.max() <= self.length):  # also refuses NaN
-            raise ValueError(f"Track: contact positions must lie in [0, {self.length}] m, got {x}")
+            lo, hi = self.origin, self.origin + self.length
+            raise ValueError(f"Track: contact positions must lie in [{lo}, {hi}] m, got {x + lo}")
         if same_side:
             rows = self._sampling[1:]
         else:

@@ -61,8 +61,13 @@ dynamics:
   time_step: 2.5e-5
   lead_in: 0.2                # s integrated from static equilibrium and discarded from the output
   output_step: 2.5e-4         # s between stored samples (4 kHz)
+  output_dtype: float64       # precision of the stored samples; float32 halves the output's memory (long runs)
   end_margin: 20.0            # m of track before the last and after the first wheelset (no end reflections)
   track_length: null          # m; null: the shortest section for the run (speed x time + vehicle + margins)
+  # m; a section of this length moving with the vehicle by track_window_shift (whole sleeper bays),
+  # the state remapped (dynamics.track.window); null: the full-length section above
+  track_window: null
+  track_window_shift: 3.0
   track_modes_per_bay: 4      # sine modes per rail field per sleeper bay: the sleeper-passing force converges at 4 (tests/dynamics/test_convergence.py)
   timoshenko_branches: lower  # keep the deflection branch of each vertical rail mode (the shear branch starts at 5.7 kHz)
   residual_compliance: true   # static compliance of the rail modes left out, in series with the Hertz contact

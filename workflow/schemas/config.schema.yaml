@@ -84,11 +84,17 @@ properties:
       contact_model: {enum: [multipoint, table], default: table,
                       description: "wheel/rail contact of the time loop (dynamics.simulate.CONTACT_MODELS)"}
       output_step: {type: number, exclusiveMinimum: 0}
+      output_dtype: {enum: [float64, float32], default: float64,
+                     description: "precision of the recorded samples (dynamics.simulate.OUTPUT_DTYPES); float32 halves the output's memory"}
       end_margin: {type: number, exclusiveMinimum: 0}
       track_modes_per_bay: {type: integer, minimum: 1}
       timoshenko_branches: {enum: [both, lower]}
       residual_compliance: {type: boolean}
       track_length: {type: [number, "null"], exclusiveMinimum: 0}
+      track_window: {type: [number, "null"], exclusiveMinimum: 0, default: null,
+                     description: "m; a track section of this length moving with the vehicle (dynamics.track.window); null: the full-length section"}
+      track_window_shift: {type: number, exclusiveMinimum: 0, default: 3.0,
+                           description: "m the moving section advances per shift, a whole number of sleeper bays"}
       elastic_modes: {type: array, items: {type: string}, minItems: 1}
       gyroscopic: {enum: [none, rigid, rigid_and_elastic], default: rigid,
                    description: "gyroscopic terms of the spinning wheelsets (dynamics.vehicle.Vehicle.gyroscopic_matrix); rigid_and_elastic adds the elastic bending modes' coupling (dynamics.gyroscopic)"}
