@@ -8,6 +8,9 @@ and prints the median rate and each run's, the peak resident memory and where th
 (cProfile, top functions), with the machine. Setup includes the compilation of the numba kernels
 when their cache (``__pycache__``) is empty.
 
+``--track-window 65 none`` compares the moving track section (``dynamics.track_window``, m) with
+the full-length one (the profile is of the last one).
+
 ``--time-step`` runs the case at other steps than its configured one (several: compared in one
 run, under the same machine load); ``--explicit-time-step`` adds runs with the lateral creep
 damping explicit (the scheme before it was stepped implicitly, which needs about 1.25e-5 s at
@@ -46,7 +49,7 @@ def _explicit_integrate(acceleration, *args, implicit_damping, **kwargs):
 def measure(args, case, settings, values, wheel, rail, modes, model, dt, explicit):
     """Build the case at step ``dt`` and time ``args.repeat`` runs; print them, return the median
     rate [wall s per simulated s] and the built case. ``explicit``: the lateral creep damping
-    stepped explicitly."""
+    stepped explicitly; ``settings["track_window"]``: the moving section."""
     start = time.perf_counter()
     built = build(
         args.case,
@@ -76,8 +79,9 @@ def measure(args, case, settings, values, wheel, rail, modes, model, dt, explici
     simulated = settings["lead_in"] + args.duration
     steps = int(round(simulated / built.time_step))
     rate = wall / simulated
+    window = f" (window, {built.window.shift:g} m shifts)" if built.window is not None else ""
     print(
-        f"\n{model}: {built.system.n_dof} DOFs, track {built.track.length:.0f} m, dt {built.time_step:g} s"
+        f"\n{model}: {built.system.n_dof} DOFs, track {built.track.length:.0f} m{window}, dt {built.time_step:g} s"
         f"{' (explicit creep damping)' if explicit else ''}, setup {setup:.1f} s; median {wall:.1f} s wall for "
         f"{simulated:.2f} s simulated = {rate:.1f} wall s per simulated s ({wall / steps * 1e6:.0f} us per step); "
         f"the {len(walls)} runs: {', '.join(f'{w / simulated:.1f}' for w in walls)} wall s per simulated s"
@@ -97,6 +101,12 @@ def main():
         nargs="*",
         default=[],
         help="steps [s] with the lateral creep damping explicit",
+    )
+    parser.add_argument(
+        "--track-window",
+        nargs="+",
+        default=["none"],
+        help="dynamics.track_window [m] of the runs, 'none' for the full-length section (several: compared)",
     )
     args = parser.parse_args()
     config = CONFIG
@@ -127,24 +137,27 @@ def main():
     )
     steps = [(dt, False) for dt in (args.time_step or [production["time_step"]])]
     steps += [(dt, True) for dt in args.explicit_time_step]
+    windows = [None if w == "none" else float(w) for w in args.track_window]
     rates = {}
     for model in ("rigid", "elastic"):
-        for dt, explicit in steps:
-            rates[model, dt, explicit], built = measure(
-                args, case, settings, values, wheel, rail, modes, model, dt, explicit
-            )
+        for window in windows:
+            for dt, explicit in steps:
+                rates[model, dt, explicit, window], built = measure(
+                    args, case, dict(settings, track_window=window), values, wheel, rail, modes, model, dt, explicit
+                )
         profile = cProfile.Profile()
         profile.enable()
         for k in range(2000):  # where the time goes: the acceleration function, profiled
             built.system.acceleration_and_damping(k * built.time_step, built.u0, built.v0)[1](built.v0.copy(), 1e-5)
         profile.disable()
         pstats.Stats(profile).sort_stats("tottime").print_stats(8)
-    for dt, explicit in steps:
-        key = ("rigid", dt, explicit), ("elastic", dt, explicit)
-        print(
-            f"elastic / rigid cost at dt {dt:g} s{' (explicit creep damping)' if explicit else ''}: "
-            f"{rates[key[1]] / rates[key[0]]:.2f}"
-        )
+    for window in windows:
+        for dt, explicit in steps:
+            key = ("rigid", dt, explicit, window), ("elastic", dt, explicit, window)
+            print(
+                f"elastic / rigid cost at dt {dt:g} s{' (explicit creep damping)' if explicit else ''}, track_window "
+                f"{window}: {rates[key[1]] / rates[key[0]]:.2f}"
+            )
     print(f"peak resident memory: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB")
 
 

@@ -10,6 +10,8 @@ bay, vertical rail field, lead-in, end margins) it prints, each size in a fresh 
   deflection under the eight static wheel loads, ``max_frequency``, ``lateral_point_mass``);
 * ``case``: the whole ``dynamics.simulate.build`` of the 500 km/h harmonic case (rigid wheelsets;
   the elastic ones change only the vehicle's few DOFs), as ``benchmarks/bench_dynamics.py``;
+* ``window``: the same build with the moving section of :data:`WINDOW` m
+  (``dynamics.track_window``), of a size independent of the duration;
 
 with the build time, the peak of the memory traced by ``tracemalloc`` (Python and numpy
 allocations) and the peak resident set size (``ru_maxrss``, including the interpreter and the
@@ -18,9 +20,13 @@ algorithms must keep: the track's ``max_frequency`` and the static rail deflecti
 first wheel (``track``: 70 kN per wheel; ``case``: the static equilibrium). A child whose
 resident set exceeds ``--limit-gib`` is stopped and reported as above it. Then, once, the memory
 that ``run`` keeps per output sample (the slope of its traced peak over two short runs on the
-1 s section), extrapolated to the output of each duration.
+1 s section), extrapolated to the output of each duration. ``--run CASE SECONDS WINDOW DTYPE``
+builds and runs a whole case in a child (e.g. ``harmonic_v200 60 65 float32``: 60 s at 200 km/h on
+the 65 m window, float32 records, ``dynamics.output_dtype``) and prints its build and run wall
+time and peak resident set.
 
-Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_memory.py [--durations 1 2 4] [--limit-gib 4]``
+Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_memory.py [--durations 1 2 4] [--limit-gib 4]
+[--run harmonic_v200 60 65 float32]``
 """
 
 import argparse
@@ -44,6 +50,7 @@ from dynamics.track import Track, n_sleepers_for_length, required_length
 from parameters import load_parameter_set
 
 CASE = "harmonic_v500"
+WINDOW = 65.0  # m, the moving section of ``window`` and ``--run`` (dynamics.track_window)
 MIB = 2.0**20
 
 
@@ -62,10 +69,10 @@ def _length(values, duration):
     )
 
 
-def _build_case(values, duration, settings=None):
-    case = dict(CONFIG["cases"][CASE], duration=duration)
+def _build_case(values, duration, settings=None, case_name=CASE):
+    case = dict(CONFIG["cases"][case_name], duration=duration)
     return build(
-        CASE,
+        case_name,
         case,
         dict(CONFIG["dynamics"]) if settings is None else settings,
         vehicle_values=values["vehicle"],
@@ -100,11 +107,40 @@ def _build_track(values, duration):
     return track, x, side, u
 
 
-def _build_case_track(values, duration):
-    """:func:`_build_case`'s track, static wheel positions and sides, and track state ``u0``."""
-    built = _build_case(values, duration)
+def _build_case_track(values, duration, window=None):
+    """:func:`_build_case`'s track, static wheel positions and sides, and track state ``u0``;
+    ``window`` [m]: the moving section of that length (``dynamics.track_window``)."""
+    built = _build_case(values, duration, dict(CONFIG["dynamics"], track_window=window))
     system = built.system
     return built.track, system.positions(0.0), system.side_index, built.u0[system.track_slice]
+
+
+def child_run(case_name, duration, window, dtype):
+    """Build and run ``duration`` [s] of ``case_name`` in this process, windowed (``window`` [m])
+    or not, recording ``dtype``; print one JSON line: build and run wall time, peak RSS."""
+    values = _values()
+    settings = dict(CONFIG["dynamics"], track_window=window, output_dtype=dtype)
+    start = time.perf_counter()
+    built = _build_case(values, duration, settings, case_name)
+    built_at = time.perf_counter()
+    dataset = run(built, settings)
+    done = time.perf_counter()
+    simulated = settings["lead_in"] + duration
+    print(
+        json.dumps(
+            dict(
+                build=built_at - start,
+                run=done - built_at,
+                rate=(done - built_at) / simulated,
+                rss=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                dofs=built.track.n_dof,
+                length=built.track.length,
+                samples=dataset.sizes["time"],
+                dataset=dataset.nbytes / MIB,
+                shifts=dataset.attrs.get("track_window_shifts", 0),
+            )
+        )
+    )
 
 
 def child(what, duration):
@@ -113,13 +149,17 @@ def child(what, duration):
     imports = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     tracemalloc.start()
     start = time.perf_counter()
-    track, x, side, u = (_build_track if what == "track" else _build_case_track)(values, duration)
+    if what == "track":
+        track, x, side, u = _build_track(values, duration)
+    else:
+        track, x, side, u = _build_case_track(values, duration, WINDOW if what == "window" else None)
     max_frequency = track.max_frequency  # by the track calls of both builds
     seconds = time.perf_counter() - start
     traced = tracemalloc.get_traced_memory()[1] / MIB
     tracemalloc.stop()
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     record = dict(
+        length=track.length,
         sleepers=track.n_sleepers,
         modes=track.n_modes,
         dofs=track.n_dof,
@@ -175,13 +215,26 @@ def spawn(args, limit):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--durations", type=float, nargs="+", default=[1, 2, 4, 8, 16, 60])
-    parser.add_argument("--what", nargs="+", choices=("track", "case"), default=["track", "case"])
+    parser.add_argument("--what", nargs="+", choices=("track", "case", "window"), default=["track", "case", "window"])
+    parser.add_argument(
+        "--run",
+        nargs=4,
+        metavar=("CASE", "SECONDS", "WINDOW", "DTYPE"),
+        action="append",
+        default=[],
+        help="also build and run a case for SECONDS (WINDOW m or none; DTYPE float64/float32), e.g. "
+        "harmonic_v200 60 65 float32",
+    )
     parser.add_argument("--limit-gib", type=float, default=6.0, help="stop a child above this resident set")
     parser.add_argument("--child", nargs=2, metavar=("WHAT", "DURATION"), help=argparse.SUPPRESS)
     parser.add_argument("--child-records", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--child-run", nargs=4, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
         return child(args.child[0], float(args.child[1]))
+    if args.child_run:
+        case_name, seconds, window, dtype = args.child_run
+        return child_run(case_name, float(seconds), None if window == "none" else float(window), dtype)
     if args.child_records:
         return child_records([0.02, 0.08])
     print(
@@ -198,22 +251,34 @@ def main():
     for what in args.what:  # compiles the numba kernels if their cache is empty
         spawn(["--child", what, "0.1"], args.limit_gib)
     print(
-        f"{'what':>5} {'duration s':>10} {'length m':>9} {'sleepers':>8} {'modes':>6} {'DOFs':>7} "
+        f"{'what':>6} {'duration s':>10} {'run m':>9} {'track m':>8} {'sleepers':>8} {'modes':>6} {'DOFs':>7} "
         f"{'build s':>8} {'traced MiB':>10} {'RSS MiB':>8} {'imports MiB':>11} {'f_max Hz':>17} {'w_1 mm':>17}"
     )
     values = _values()
     for what in args.what:
         for duration in args.durations:
             record, seen = spawn(["--child", what, repr(duration)], args.limit_gib)
-            head = f"{what:>5} {duration:10g} {_length(values, duration):9.0f}"
+            head = f"{what:>6} {duration:10g} {_length(values, duration):9.0f}"
             if record is None:
                 print(f"{head}  stopped: resident set above {args.limit_gib:g} GiB ({seen:.0f} MiB seen)")
                 continue
             print(
-                f"{head} {record['sleepers']:8d} {record['modes']:6d} {record['dofs']:7d} "
+                f"{head} {record['length']:8.0f} {record['sleepers']:8d} {record['modes']:6d} {record['dofs']:7d} "
                 f"{record['seconds']:8.2f} {record['traced']:10.1f} {record['rss']:8.0f} {record['imports']:11.0f} "
                 f"{record['max_frequency']:17.12f} {record['deflection'] * 1e3:17.14f}"
             )
+    for case_name, seconds, window, dtype in args.run:
+        record, seen = spawn(["--child-run", case_name, seconds, window, dtype], args.limit_gib)
+        head = f"run {case_name} {seconds} s, track_window {window}, output_dtype {dtype}:"
+        if record is None:
+            print(f"{head} stopped: resident set above {args.limit_gib:g} GiB ({seen:.0f} MiB seen)")
+            continue
+        print(
+            f"{head} track {record['length']:.0f} m, {record['dofs']} DOFs, {record['shifts']} shifts; build "
+            f"{record['build']:.1f} s, run {record['run']:.0f} s = {record['rate']:.2f} wall s per simulated s; "
+            f"peak RSS {record['rss']:.0f} MiB ({seen:.0f} MiB seen); {record['samples']} samples, dataset "
+            f"{record['dataset']:.0f} MiB"
+        )
     record, _ = spawn(["--child-records"], args.limit_gib)
     step = dynamics["output_step"]
     print(
