@@ -751,6 +751,10 @@ def flange_contact_onset(lateral_displacement, wheel_contact_y, contact_angle, m
 _TABLE_FIELDS = ("wheel_contact_y", "rail_contact_y", "rolling_radius", "contact_angle", "separation", "A", "B")
 
 
+TABLE_BLOCK_POSES = 1024
+"""Poses per call of :func:`wheel_rail_contact` in :meth:`ContactTable.build` (memory bound)."""
+
+
 @dataclass(frozen=True, eq=False)
 class ContactTable:
     """Contact quantities tabulated over the wheel's pose relative to its rail.
@@ -780,16 +784,25 @@ class ContactTable:
 
     @classmethod
     def build(cls, wheel, rail, *, nominal_radius, lateral_range, roll_range, n_lateral=401, n_roll=21):
-        """Tabulate :func:`wheel_rail_contact` on ``lateral_range`` x ``roll_range`` [m, rad]."""
+        """Tabulate :func:`wheel_rail_contact` on ``lateral_range`` x ``roll_range`` [m, rad].
+
+        In blocks of lateral positions of at most :data:`TABLE_BLOCK_POSES` poses: the search's
+        temporaries (poses x profile samples) stay bounded (the whole 481 x 21 grid at once
+        peaked at 401 MiB traced); each pose is searched on its own, so the table is the same.
+        """
         lateral = np.linspace(*lateral_range, n_lateral)
         roll = np.linspace(*roll_range, n_roll)
         eta, phi = np.meshgrid(lateral, roll, indexing="ij")
-        point = wheel_rail_contact(wheel, rail, eta, nominal_radius, phi, nominal_radius=nominal_radius)
-        if not point.valid.all():
-            raise ContactGeometryError(
-                "contact table: poses outside the valid profile ranges; narrow lateral_range or roll_range"
-            )
-        values = np.stack([getattr(point, name) for name in _TABLE_FIELDS], axis=-1)
+        values = np.empty((n_lateral, n_roll, len(_TABLE_FIELDS)))
+        rows = max(1, TABLE_BLOCK_POSES // n_roll)
+        for i in range(0, n_lateral, rows):
+            block, r0 = slice(i, i + rows), nominal_radius
+            point = wheel_rail_contact(wheel, rail, eta[block], r0, phi[block], nominal_radius=r0)
+            if not point.valid.all():
+                raise ContactGeometryError(
+                    "contact table: poses outside the valid profile ranges; narrow lateral_range or roll_range"
+                )
+            values[block] = np.stack([getattr(point, name) for name in _TABLE_FIELDS], axis=-1)
         return cls(lateral, roll, values, float(nominal_radius))
 
     def evaluate(self, wheel_lateral, wheel_vertical, wheel_roll, rail_lateral, rail_vertical, rail_roll):
