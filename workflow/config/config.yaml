@@ -65,7 +65,11 @@ dynamics:
   end_margin: 20.0            # m of track before the last and after the first wheelset (no end reflections)
   track_length: null          # m; null: the shortest section for the run (speed x time + vehicle + margins)
   # m; a section of this length moving with the vehicle by track_window_shift (whole sleeper bays),
-  # the state remapped (dynamics.track.window); null: the full-length section above
+  # the state remapped (dynamics.track.window); null: the full-length section above. At least the
+  # vehicle + 2 end_margin + the shift + the travel between two integrator checks (63.4 m at
+  # 500 km/h); 65 m (72 m, 119 sleepers) keeps the wheel/rail forces within 0.07 % (vertical) and
+  # 0.25 % (lateral) RMS of their dynamic part against the full-length section (500 km/h harmonic;
+  # tests/dynamics/test_track_window.py) with a size independent of the duration
   track_window: null
   track_window_shift: 3.0
   track_modes_per_bay: 4      # sine modes per rail field per sleeper bay: the sleeper-passing force converges at 4 (tests/dynamics/test_convergence.py)
