@@ -602,9 +602,9 @@ def build(
     if traction_coefficient is None:
         traction_coefficient = case.get("traction_coefficient", 0.0)
     friction = contact_values["friction_coefficient"]
-    if not (isinstance(traction_coefficient, (int, float)) and 0 <= traction_coefficient < friction):
+    if not (isinstance(traction_coefficient, (int, float)) and abs(traction_coefficient) < friction):
         raise CaseError(
-            f"case '{case_name}': traction_coefficient must be a number >= 0 below the friction coefficient "
+            f"case '{case_name}': traction_coefficient must be a number of magnitude below the friction coefficient "
             f"{friction:g}, got {traction_coefficient!r}"
         )
     try:

@@ -54,8 +54,8 @@ dtheta)``.
 
 Traction. A driving torque ``mu_t W_i r0`` about +y on the spin of wheelset ``i`` (``W_i`` its
 static load, :meth:`CoupledSystem.static_equilibrium`): the wheels turn faster than rolling
-(``xi_x < 0``) and the creep force ``Fx = mu_t W_i r0 / r`` drives the wheels forward. The speed
-stays kinematic (no longitudinal DOFs).
+(``xi_x < 0``) and the creep force ``Fx = mu_t W_i r0 / r`` drives the wheels forward; ``mu_t < 0``
+brakes them (``xi_x > 0``). The speed stays kinematic (no longitudinal DOFs).
 
 Implicit creep damping. The lateral creep force of a patch depends on the rates through
 ``xi_y = g . u_dot / V + ...`` and acts through the same vector, ``f = g Fy``: with
@@ -553,8 +553,8 @@ class CoupledSystem:
         self.spin_dofs = [vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)]
         self._inverse_mass, self._inverse_mass_key = None, None  # of wheel_inverse_mass
         self._set_out_of_roundness(out_of_roundness, initial_wheel_angle)
-        if not (np.isfinite(traction_coefficient) and traction_coefficient >= 0):
-            raise ValueError(f"traction_coefficient: expected a number >= 0, got {traction_coefficient!r}")
+        if not np.isfinite(traction_coefficient):
+            raise ValueError(f"traction_coefficient: expected a finite number, got {traction_coefficient!r}")
         self.traction_coefficient = float(traction_coefficient)
         self.driving_torque = np.zeros(N_WHEELSETS)  # [N m] about +y, mu_t W_i r0 (static_equilibrium)
         self._drive = None  # its generalised force on the vehicle, None without traction
@@ -846,7 +846,7 @@ class CoupledSystem:
             raise RuntimeError(f"static equilibrium: non-positive wheel load {load} N")
         if self.traction_coefficient:
             v[spin_dofs] += residual / self._spin_creep_stiffness(carried)  # the last Newton step
-            if np.any(np.abs(residual) > 1e-6 * self.driving_torque):
+            if np.any(np.abs(residual) > 1e-6 * np.abs(self.driving_torque)):
                 raise RuntimeError(
                     f"static equilibrium: the creep forces do not carry the driving torque {self.driving_torque} N m "
                     f"(residual {residual} N m): traction_coefficient {self.traction_coefficient:g} too close to "

@@ -58,6 +58,8 @@ dynamics:
   output_step: 2.5e-4
   end_margin: 20.0
   track_length: null
+  track_window: 65.0
+  track_window_shift: 3.0
   track_modes_per_bay: 4
   timoshenko_branches: lower
   residual_compliance: true

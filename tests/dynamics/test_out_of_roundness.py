@@ -212,7 +212,7 @@ def test_out_of_roundness_and_wheel_angles_are_checked(inputs, table):
     with pytest.raises(ValueError, match="initial_wheel_angle: expected 4 finite angles"):
         rigid_system(inputs, table, initial_wheel_angle=[0.0, 1.0])
     with pytest.raises(ValueError, match="traction_coefficient"):
-        rigid_system(inputs, table, traction_coefficient=-0.1)
+        rigid_system(inputs, table, traction_coefficient=np.nan)
 
 
 class LeftRailHarmonic:
@@ -335,6 +335,18 @@ def test_traction_gives_the_mean_creep_force_of_the_driving_torque(powered):
     rolled = built.speed * float(ds.time[-1] - ds.time[0]) / built.system.geometry.nominal_radius
     assert (turned > rolled).all()
     assert ds.attrs["traction_coefficient"] == mu
+
+
+def test_braking_gives_the_mean_creep_force_of_the_braking_torque(inputs, table):
+    # mu_t < 0 brakes: on the rigid track the static equilibrium carries the torque with a positive
+    # creepage (the wheels turn slower than rolling) and the creep force pulls the wheels back
+    system = rigid_system(inputs, table, traction_coefficient=-0.05)
+    u0, v0, load = system.static_equilibrium()
+    c = system.contact_state(0.0, u0, v0)
+    W = load.reshape(4, 2).sum(axis=1)
+    np.testing.assert_allclose(c.total("creep_force_longitudinal").reshape(4, 2).sum(axis=1), -0.05 * W, rtol=1e-3)
+    assert (c.resultant("creepage_longitudinal") > 0).all()
+    np.testing.assert_allclose(system.driving_torque, -0.05 * W * system.geometry.nominal_radius)
 
 
 def test_dataset_records_angle_deviation_and_contact_ellipse(powered):

@@ -115,7 +115,7 @@ def inputs():
 
 def test_build_refuses_a_short_window_naming_the_setting(inputs):
     case = dict(CONFIG["cases"]["harmonic_v300"], duration=0.01)
-    settings = {**CONFIG["dynamics"], "lead_in": 0.01}
+    settings = {**CONFIG["dynamics"], "lead_in": 0.01, "track_window": None}
     with pytest.raises(CaseError, match=r"case 'bad': dynamics.track_window = 40 m is too short"):
         build("bad", case, {**settings, "track_window": 40.0}, **inputs)
     with pytest.raises(CaseError, match=r"dynamics.track_window_shift = 1.0 m"):
@@ -129,7 +129,7 @@ def test_windowed_run_matches_the_full_length_track(inputs):
     # wheel/rail forces of a 65 m window against the full-length section within 1 % RMS of
     # their dynamic part, per wheel
     case = dict(CONFIG["cases"]["harmonic_v500"], duration=0.3)
-    settings = dict(CONFIG["dynamics"])
+    settings = {**CONFIG["dynamics"], "track_window": None}  # the full-length section
     full = run(build("full", case, settings, **inputs), settings)
     windowed_settings = {**settings, "track_window": 65.0}
     built = build("window", case, windowed_settings, **inputs)
@@ -155,3 +155,54 @@ def test_float32_records_keep_the_time_in_float64():
     np.testing.assert_allclose(records["vertical_force"][:, 0], 70e3 + np.arange(3) / 3, rtol=1e-7)
     with pytest.raises(CaseError, match="dynamics.output_dtype"):
         _Records(3, "float16")
+
+
+def _line(t, x, frequency):
+    """Amplitude of the component of ``x`` (time, ...) at ``frequency`` [Hz], least squares with a mean."""
+    w = 2 * np.pi * frequency * t
+    basis = np.column_stack([np.cos(w), np.sin(w), np.ones_like(w)])
+    c = np.linalg.lstsq(basis, x.reshape(len(t), -1), rcond=None)[0]
+    return np.hypot(c[0], c[1])
+
+
+@pytest.mark.slow
+def test_window_keeps_diff_the_sleeper_passing_line_and_the_slow_lateral_forces(inputs):
+    # The issue's accuracy, window (65 m) against the full section: DIFF = EW - RW of the vertical
+    # force at v / lambda within 2 % at 500 km/h (0.3 s), the sleeper-passing line v / d of the
+    # vertical force within 2 %, and at 200 km/h under white noise (implicit creep damping) the
+    # vertical and lateral forces within 1 % RMS of their dynamic part
+    from fem.dataset import wheelset_modes_dataset
+    from fem.wheelset import geometry_from_parameters, wheelset_modes
+
+    geometry = geometry_from_parameters(inputs["wheelset_values"])
+    fe = wheelset_modes(geometry, max_frequency=200.0, refinement=0, n_axle_samples=221)
+    modes = wheelset_modes_dataset(fe, geometry, refinement=0)
+    settings = {**CONFIG["dynamics"], "track_window": None}  # the full-length section
+    windowed = {**settings, "track_window": 65.0}
+
+    def runs(case, chosen, models):
+        return {m: run(build("w", case, chosen, **inputs, wheelset_modes=modes, model=m), chosen) for m in models}
+
+    case = dict(CONFIG["cases"]["harmonic_v500"], duration=0.3)
+    full, window = runs(case, settings, ("rigid", "elastic")), runs(case, windowed, ("rigid", "elastic"))
+    t = full["rigid"]["time"].values
+    speed = full["rigid"].attrs["speed"]
+    passing, sleeper = speed / case["excitation"]["wavelength"], speed / inputs["track_values"]["sleeper_spacing"]
+
+    def diff(r):
+        return r["elastic"]["vertical_force"].values - r["rigid"]["vertical_force"].values
+
+    np.testing.assert_allclose(_line(t, diff(window), passing), _line(t, diff(full), passing), rtol=0.02)
+    for model in ("rigid", "elastic"):
+        np.testing.assert_allclose(
+            _line(t, window[model]["vertical_force"].values, sleeper),
+            _line(t, full[model]["vertical_force"].values, sleeper),
+            rtol=0.02,
+        )
+    case = dict(CONFIG["cases"]["white_noise_v200"], duration=0.3)
+    full, window = runs(case, settings, ("rigid",)), runs(case, windowed, ("rigid",))
+    assert window["rigid"].attrs["creep_damping"] == "implicit"
+    for name in ("vertical_force", "lateral_force"):
+        a, b = full["rigid"][name].values, window["rigid"][name].values
+        dynamic = np.sqrt(np.mean((a - a.mean(axis=0)) ** 2, axis=0))
+        np.testing.assert_array_less(np.sqrt(np.mean((a - b) ** 2, axis=0)), 0.01 * dynamic, err_msg=name)

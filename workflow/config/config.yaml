@@ -70,8 +70,9 @@ dynamics:
   # vehicle + 2 end_margin + the shift + the travel between two integrator checks (63.4 m at
   # 500 km/h); 65 m (72 m, 119 sleepers) keeps the wheel/rail forces within 0.07 % (vertical) and
   # 0.25 % (lateral) RMS of their dynamic part against the full-length section (500 km/h harmonic;
-  # tests/dynamics/test_track_window.py) with a size independent of the duration
-  track_window: null
+  # tests/dynamics/test_track_window.py), DIFF at v / lambda and the sleeper-passing line within 2 %,
+  # with a size independent of the duration
+  track_window: 65.0
   track_window_shift: 3.0
   track_modes_per_bay: 4      # sine modes per rail field per sleeper bay: the sleeper-passing force converges at 4 (tests/dynamics/test_convergence.py)
   timoshenko_branches: lower  # keep the deflection branch of each vertical rail mode (the shear branch starts at 5.7 kHz)
@@ -284,6 +285,7 @@ analysis:
     speed_series: {rigid: [rw_v250, rw_v300, rw_v350], elastic: [ew_v250, ew_v300, ew_v350]}
     diameter_series: {rigid: [rw_v300, rw_d880, rw_d840], elastic: [ew_v300, ew_d880, ew_d840]}
     metro: {rigid: rw_metro, elastic: ew_metro}
+    braking: {rigid: rw_v300_braking, elastic: ew_v300_braking}
   figures:
     harmonic_cases: [harmonic_v200, harmonic_v300, harmonic_v400, harmonic_v500]
     passing_periods: 6                   # time histories: the last 6 passing periods (6 wavelengths of track)
@@ -364,3 +366,6 @@ wear:
     ew_d840: {speed_kmh: 300.0, model: elastic, wheel_diameter: 0.84}
     rw_metro: {speed_kmh: 70.0, model: rigid, wheel_diameter: 0.84}
     ew_metro: {speed_kmh: 70.0, model: elastic, wheel_diameter: 0.84}
+    # (e) the mechanism's sign: the same wheels braked (mu_t = -0.03) instead of driven
+    rw_v300_braking: {speed_kmh: 300.0, model: rigid, traction_coefficient: -0.03}
+    ew_v300_braking: {speed_kmh: 300.0, model: elastic, traction_coefficient: -0.03}

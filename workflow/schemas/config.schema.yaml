@@ -124,8 +124,8 @@ properties:
         wheel_kinematics: {enum: [fe_tread, axle_slope]}
         contact_model: {enum: [multipoint, table]}
         gyroscopic: {enum: [none, rigid, rigid_and_elastic]}
-        traction_coefficient: {type: number, minimum: 0,
-                               description: "driving torque mu_t W r0 on each wheelset's spin, W its static load (below the friction coefficient)"}
+        traction_coefficient: {type: number,
+                               description: "driving (> 0) or braking (< 0) torque mu_t W r0 on each wheelset's spin, W its static load (magnitude below the friction coefficient)"}
         elastic_basis:
           type: object
           additionalProperties: false
@@ -185,6 +185,7 @@ properties:
           speed_series: {type: object, required: [rigid, elastic], additionalProperties: false, properties: {rigid: {type: array, items: {type: string}, minItems: 2}, elastic: {type: array, items: {type: string}, minItems: 2}}}
           diameter_series: {type: object, required: [rigid, elastic], additionalProperties: false, properties: {rigid: {type: array, items: {type: string}, minItems: 2}, elastic: {type: array, items: {type: string}, minItems: 2}}}
           metro: {type: object, required: [rigid, elastic], additionalProperties: false, properties: {rigid: {type: string}, elastic: {type: string}}}
+          braking: {type: object, required: [rigid, elastic], additionalProperties: false, properties: {rigid: {type: string}, elastic: {type: string}}}
       harmonic:
         type: object
         required: [cases, psd, peaks, max_frequency, passing_harmonics]
@@ -292,7 +293,7 @@ properties:
       record_revolutions: {type: integer, minimum: 1}
       output_step: {type: number, exclusiveMinimum: 0}
       passes: {type: integer, minimum: 1}
-      traction_coefficient: {type: number, minimum: 0, maximum: 0.3}
+      traction_coefficient: {type: number, minimum: -0.3, maximum: 0.3, description: "driving (> 0) or braking (< 0) torque / (axle load x r0)"}
       max_order: {type: integer, minimum: 1}
       filter_min_level: {type: number, exclusiveMaximum: 0}
       points: {type: integer, minimum: 16}
@@ -333,6 +334,7 @@ properties:
             speed_kmh: {type: number, exclusiveMinimum: 0}
             model: {enum: [rigid, elastic, elastic_stiff]}
             wheel_diameter: {type: number, exclusiveMinimum: 0.5, exclusiveMaximum: 1.5}
+            traction_coefficient: {type: number, minimum: -0.3, maximum: 0.3, description: "the case's own, else wear.traction_coefficient"}
   use_archive: {enum: [true, false, "true", "false"]}   # --config use_archive=true passes a string
   sensitivity:
     type: object

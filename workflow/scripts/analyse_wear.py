@@ -154,8 +154,8 @@ def analyse(polygons, cases, comparisons, frequencies, receptance, sleeper_spaci
         ds.attrs[f"{key}_cases"] = f"{pair['elastic']} - {pair['rigid']}"
         ds.attrs[f"{key}_max_difference"] = float(np.nanmax(np.abs(difference)))
         ds.attrs[f"{key}_max_difference_units"] = "dB per 1000 km"
-    for key in ("speed_series", "diameter_series", "metro"):
-        for model, value in comparisons[key].items():
+    for key in ("speed_series", "diameter_series", "metro", "braking"):
+        for model, value in comparisons.get(key, {}).items():
             ds.attrs[f"{key}_{model}"] = value if isinstance(value, str) else ", ".join(value)
     ds.attrs["growth_rate_statistic"] = "mean over iterations and the eight wheels; standard error std / sqrt(samples)"
     return ds

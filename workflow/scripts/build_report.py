@@ -692,6 +692,14 @@ def wear_section(wear):
             f"- constant-frequency law, {model} ({speeds} km/h): dominant orders {n}, n f_rot = "
             f"{', '.join(f'{x:.0f}' for x in f)} Hz (spread {100 * (f.max() - f.min()) / f.mean():.0f} % of the mean)"
         )
+    if "braking_rigid" in wear.attrs:
+        pair = wear.attrs["comparison_cases"].split(" - ")[::-1]
+        braked = [wear.attrs["braking_rigid"], wear.attrs["braking_elastic"]]
+        mean = [float(wear["growth_rate"].sel(case=c).mean()) for c in [*pair, *braked]]
+        lines.append(
+            f"- braked against driven ({', '.join(braked)} against {', '.join(pair)}): growth averaged over the "
+            f"orders RW {mean[2]:.3g} against {mean[0]:.3g}, EW {mean[3]:.3g} against {mean[1]:.3g} dB/1000 km"
+        )
     lines += [
         f"- field, high-speed: {FIELD_ORDERS['high-speed']}; field, metro: {FIELD_ORDERS['metro']}",
         "- limits: tangent track with perfectly smooth rails, a constant traction coefficient, Archard wear of "

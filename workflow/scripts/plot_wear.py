@@ -1,8 +1,9 @@
 """Rule plot_wear: the wear loop's figures from results/analysis/wear.nc.
 
 * growth rate per order: (a) RW, EW and the floor pair's EW (bending modes x50) at 300 km/h with
-  their standard errors, (b) the speed series, (c) the diameter series, (d) the metro-style case;
-  the model's frequencies marked as the orders they meet (dotted) and sleeper passing (dash-dot);
+  their standard errors (and the braked pair, dotted, where configured), (b) the speed series,
+  (c) the diameter series, (d) the metro-style case; the model's frequencies marked as the orders
+  they meet (dotted) and sleeper passing (dash-dot);
 * waterfall: roughness level by order over the iterations, RW and EW of the comparison;
 * constant frequency: the dominant order's passing frequency n f_rot and the order against speed.
 """
@@ -81,6 +82,10 @@ def growth_figure(ds, comparisons):
     _growth(a, ds, pair["rigid"], **STYLE["rigid"])
     _growth(a, ds, pair["elastic"], **STYLE["elastic"])
     _growth(a, ds, floor["elastic"], color="C2", ls="-.", label="EW, bending modes x50 (floor)")
+    if "braking" in comparisons:
+        braking = comparisons["braking"]
+        _growth(a, ds, braking["rigid"], color="C0", ls=":", label="RW braked (mu_t < 0)")
+        _growth(a, ds, braking["elastic"], color="C1", ls=":", label="EW braked (mu_t < 0)")
     _markers(a, ds, pair["rigid"])
     a.set_title(f"(a) {_label(ds, pair['rigid'])}", fontsize=9)
     for ax, key, title in ((b, "speed_series", "(b) speeds"), (c, "diameter_series", "(c) wheel diameters")):

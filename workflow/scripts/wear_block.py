@@ -118,6 +118,7 @@ def main(inputs, output, case_name, case, wear, dynamics, block, log_path, rule=
     }
     profiles = {"wheel": load_profile(inputs["wheel"]), "rail": load_profile(inputs["rail"])}
     model = case["model"]
+    traction = case.get("traction_coefficient", wear["traction_coefficient"])
 
     def built_case(wheels=None, angle=None):
         return build(
@@ -132,7 +133,7 @@ def main(inputs, output, case_name, case, wear, dynamics, block, log_path, rule=
             model=model,
             out_of_roundness=wheels,
             initial_wheel_angle=angle,
-            traction_coefficient=wear["traction_coefficient"],
+            traction_coefficient=traction,
             **profiles,
         )
 
@@ -198,7 +199,7 @@ def main(inputs, output, case_name, case, wear, dynamics, block, log_path, rule=
         rotation_frequency=case["speed_kmh"] * KMH / (2.0 * math.pi * radius),
         rotation_frequency_units="Hz",
         wear_law=wear["law"],
-        traction_coefficient=wear["traction_coefficient"],
+        traction_coefficient=traction,
         record_revolutions=wear["record_revolutions"],
         passes=wear["passes"],
         block=block,
