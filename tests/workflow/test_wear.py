@@ -158,3 +158,26 @@ def test_the_loop_state_of_a_block_is_its_last_iteration():
     wheels, distance, start = loop_state(ds)
     assert start == 2 and distance == pytest.approx(float(ds["distance"][-1]))
     np.testing.assert_array_equal(np.array([w.amplitudes for w in wheels]), ds["amplitude"][-1].values)
+
+
+def test_the_report_section_lists_every_case_and_the_floor_beside_the_comparison():
+    build_report = load_script("build_report")
+    polygons = {
+        name: synthetic_polygon(name, model, iterations=2) for name, model in (("rw", "rigid"), ("ew", "elastic"))
+    }
+    cases = {name: {"model": p.attrs["model"]} for name, p in polygons.items()}
+    pair = {"rigid": "rw", "elastic": "ew"}
+    series = {"rigid": ["rw", "rw"], "elastic": ["ew", "ew"]}
+    comparisons = {"comparison": pair, "floor": pair, "speed_series": series, "diameter_series": series, "metro": pair}
+    track_modes = {analyse_wear.TRACK_MODE: 420.0}
+    frequencies = {"bending_frequency": 117.0, "wheel_track_resonance": 37.0, "track_modes": track_modes}
+    receptance = xr.Dataset({"pinned_pinned_frequency": 1135.0})
+    ds = analyse_wear.analyse(polygons, cases, comparisons, frequencies, receptance, sleeper_spacing=0.6)
+    text = "\n".join(build_report.wear_section(ds))
+    assert "## Polygonal wear of the wheels (beyond the study)" in text
+    for name in ("rw", "ew"):
+        row = next(line for line in text.splitlines() if line.startswith(f"| {name} |"))
+        assert f"| {int(ds['dominant_order'].sel(case=name))} |" in row
+    assert "- EW - RW (ew - rw): largest difference of growth" in text
+    assert "- floor (EW with bending modes x50) - RW (ew - rw)" in text
+    assert "constant-frequency law, rigid" in text and "peak orders" in text

@@ -4,8 +4,11 @@ Per case, the growth rate of each order (``growth_rate_db`` of ``wear.loop``, dB
 averaged over the loop's iterations and the eight wheels, with its standard error (the spread of
 those samples over the root of their number: each iteration starts from new random wheel angles
 and each wheel from its own phases, so the wear not locked to an order's own out-of-roundness
-scatters between them). The dominant order is the one of the highest mean growth rate; its
-frequency n f_rot, f_rot = V / (2 pi R), is what the constant-frequency law compares across
+scatters between them). The dominant order is the one of the highest mean growth rate; where
+every order decays that is the one decaying least, and the peak order, the most prominent local
+maximum of the growth rate over the orders (``scipy.signal.find_peaks``, prominence in dB per
+1000 km, orders 2..N-1), is the order a mechanism singles out against its neighbours. Their
+frequencies n f_rot, f_rot = V / (2 pi R), are what the constant-frequency law compares across
 speeds. Frequencies of the model (wheelset first bending, wheel/track resonance, track modes with
 the bogie, rail pinned-pinned) are marked as the orders f / f_rot they meet, and sleeper passing
 as 2 pi R / d (the same at every speed). The floor of the RW-EW comparison is the same
@@ -16,6 +19,7 @@ import logging
 
 import numpy as np
 import xarray as xr
+from scipy.signal import find_peaks
 
 from analysis.frequencies import model_frequencies
 from analysis.runs import model_inputs
@@ -25,6 +29,17 @@ from pipeline.rule import rule_errors_logged
 
 TRACK_MODE = "track mode, rails symmetric"  # of analysis.frequencies.model_frequencies
 MARKERS = ("wheelset first bending", "wheel/track resonance", TRACK_MODE, "rail pinned-pinned")
+
+
+def peak_order(orders, growth):
+    """``(order, prominence)`` of the most prominent local maximum of ``growth`` over ``orders``
+    (NaN, 0 without one)."""
+    finite = np.isfinite(growth)
+    peaks, properties = find_peaks(np.where(finite, growth, np.nanmin(growth)), prominence=0.0)
+    if peaks.size == 0:
+        return np.nan, 0.0
+    k = int(np.argmax(properties["prominences"]))
+    return float(orders[peaks[k]]), float(properties["prominences"][k])
 
 
 def case_growth(polygon):
@@ -76,6 +91,7 @@ def analyse(polygons, cases, comparisons, frequencies, receptance, sleeper_spaci
     radius = np.array([polygons[n].attrs["wheel_radius"] for n in names])
     f_rot = speed / (2.0 * np.pi * radius)
     dominant = orders[np.nanargmax(mean, axis=1)]
+    peak, prominence = np.array([peak_order(orders, m) for m in mean]).T
     marked = marked_frequencies(frequencies, receptance)
     ds = xr.Dataset(
         {
@@ -112,6 +128,21 @@ def analyse(polygons, cases, comparisons, frequencies, receptance, sleeper_spaci
                 ("case",),
                 dominant * f_rot,
                 {"units": "Hz", "long_name": "passing frequency n f_rot of the dominant order"},
+            ),
+            "peak_order": (
+                ("case",),
+                peak,
+                {"long_name": "order of the most prominent local maximum of the growth rate"},
+            ),
+            "peak_prominence": (
+                ("case",),
+                prominence,
+                {"units": "dB", "long_name": "prominence of that maximum over its neighbours, per 1000 km"},
+            ),
+            "peak_frequency": (
+                ("case",),
+                peak * f_rot,
+                {"units": "Hz", "long_name": "passing frequency n f_rot of the peak order"},
             ),
             "dominant_growth_rate": (
                 ("case",),
@@ -177,8 +208,9 @@ def main(inputs, output, cases, comparisons, position, log_path, rule="analyse_w
     for name in ds["case"].values:
         c = ds.sel(case=name)
         logging.info(
-            "%s: dominant order %d (%.1f Hz), %.2f dB per 1000 km", name, int(c["dominant_order"]),
-            float(c["dominant_frequency"]), float(c["dominant_growth_rate"]),
+            "%s: dominant order %d (%.1f Hz), %.2f dB per 1000 km; peak order %g (%.1f Hz, prominence %.2f dB)",
+            name, int(c["dominant_order"]), float(c["dominant_frequency"]), float(c["dominant_growth_rate"]),
+            float(c["peak_order"]), float(c["peak_frequency"]), float(c["peak_prominence"]),
         )  # fmt: skip
     ds = add_provenance(
         ds,

@@ -663,8 +663,8 @@ def wear_section(wear):
         "f_bend / f_rot.",
         "",
         "| case | model | speed [km/h] | wheel [mm] | f_rot [Hz] | f_bend / f_rot | dominant order | "
-        "n f_rot [Hz] | growth [dB/1000 km] |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "n f_rot [Hz] | growth [dB/1000 km] | peak order | n f_rot [Hz] | prominence [dB/1000 km] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for case in wear["case"].values:
         c = wear.sel(case=case)
@@ -672,7 +672,8 @@ def wear_section(wear):
         bend = float(c["marked_order"].sel(marker="wheelset first bending"))
         lines.append(
             f"| {case} | {c['model'].item()} | {float(c['speed']) * 3.6:.0f} | {2e3 * float(c['wheel_radius']):.0f} | "
-            f"{float(c['rotation_frequency']):.2f} | {bend:.1f} | {n} | {f:.0f} | {g:.3g} ± {se:.2g} |"
+            f"{float(c['rotation_frequency']):.2f} | {bend:.1f} | {n} | {f:.0f} | {g:.3g} ± {se:.2g} | "
+            f"{float(c['peak_order']):.0f} | {float(c['peak_frequency']):.0f} | {float(c['peak_prominence']):.2g} |"
         )
     lines.append("")
     for key, what in (("comparison", "EW - RW"), ("floor", "floor (EW with bending modes x50) - RW")):
@@ -685,13 +686,14 @@ def wear_section(wear):
         )
     for model in ("rigid", "elastic"):
         cases = wear.attrs[f"speed_series_{model}"].split(", ")
-        f = np.array([_dominant(wear, c)[1] for c in cases])
-        n = [_dominant(wear, c)[0] for c in cases]
         speeds = ", ".join(f"{float(wear['speed'].sel(case=c)) * 3.6:.0f}" for c in cases)
-        lines.append(
-            f"- constant-frequency law, {model} ({speeds} km/h): dominant orders {n}, n f_rot = "
-            f"{', '.join(f'{x:.0f}' for x in f)} Hz (spread {100 * (f.max() - f.min()) / f.mean():.0f} % of the mean)"
-        )
+        for kind in ("dominant", "peak"):
+            n = [int(wear[f"{kind}_order"].sel(case=c)) for c in cases]
+            f = np.array([float(wear[f"{kind}_frequency"].sel(case=c)) for c in cases])
+            lines.append(
+                f"- constant-frequency law, {model} ({speeds} km/h), {kind} orders {n}: n f_rot = "
+                f"{', '.join(f'{x:.0f}' for x in f)} Hz (spread {100 * np.ptp(f) / f.mean():.0f} % of the mean)"
+            )
     if "braking_rigid" in wear.attrs:
         pair = wear.attrs["comparison_cases"].split(" - ")[::-1]
         braked = [wear.attrs["braking_rigid"], wear.attrs["braking_elastic"]]

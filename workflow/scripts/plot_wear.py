@@ -5,7 +5,8 @@
   (c) the diameter series, (d) the metro-style case; the model's frequencies marked as the orders
   they meet (dotted) and sleeper passing (dash-dot);
 * waterfall: roughness level by order over the iterations, RW and EW of the comparison;
-* constant frequency: the dominant order's passing frequency n f_rot and the order against speed.
+* constant frequency: the passing frequency n f_rot of the dominant and of the peak order
+  (``analyse_wear``), and the orders, against speed.
 """
 
 import logging
@@ -139,20 +140,24 @@ def constant_frequency_figure(ds, comparisons):
     for model in ("rigid", "elastic"):
         c = ds.sel(case=series[model])
         v = c["speed"].values * 3.6
-        top.plot(v, c["dominant_frequency"], marker="o", **STYLE[model])
-        bottom.plot(v, c["dominant_order"], marker="o", **STYLE[model])
+        style = {**STYLE[model], "label": f"{STYLE[model]['label']}, dominant order"}
+        top.plot(v, c["dominant_frequency"], marker="o", **style)
+        bottom.plot(v, c["dominant_order"], marker="o", **style)
+        style = {**STYLE[model], "label": f"{STYLE[model]['label']}, peak order", "lw": 0.8}
+        top.plot(v, c["peak_frequency"], marker="s", mfc="none", **style)
+        bottom.plot(v, c["peak_order"], marker="s", mfc="none", **style)
     c = ds.sel(case=series["elastic"])
     v = c["speed"].values * 3.6
     f_bend = float(ds["marked_frequency"].sel(marker="wheelset first bending"))
     top.axhline(f_bend, **MARKER_STYLE, label=f"wheelset first bending {f_bend:.0f} Hz")
     bottom.plot(v, f_bend / c["rotation_frequency"], **MARKER_STYLE, label="order meeting the first bending")
-    top.set_ylabel("dominant order x f_rot [Hz]")
-    bottom.set_ylabel("dominant order")
+    top.set_ylabel("order x f_rot [Hz]")
+    bottom.set_ylabel("order")
     bottom.set_xlabel("speed [km/h]")
     for ax in (top, bottom):
         ax.grid(True, lw=0.3)
         ax.legend(fontsize=8)
-    top.set_title("Constant-frequency law: the dominant order's passing frequency against speed", fontsize=9)
+    top.set_title("Constant-frequency law: the polygon orders' passing frequency against speed", fontsize=9)
     return fig
 
 
