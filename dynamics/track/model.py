@@ -114,6 +114,20 @@ from dynamics.track.layout import (
     check_track_values,
 )
 
+try:  # the pocketfft transform that scipy.fft.dst dispatches to, called without its per-call overhead
+    from scipy.fft._pocketfft.pypocketfft import dst as _pocketfft_dst
+except ImportError:  # a scipy without it: through scipy.fft
+    _pocketfft_dst = None
+
+
+def dst1_rows(x):
+    """Unnormalised DST-I of each row of ``x`` (rows, N), in place: ``scipy.fft.dst(x, type=1,
+    axis=-1, overwrite_x=True)`` (the same pocketfft call, bit for bit), without the ~10 us of
+    scipy.fft's backend dispatch and argument checks per call. ``x``: C-contiguous float64."""
+    if _pocketfft_dst is None:
+        return scipy.fft.dst(x, type=1, axis=-1, overwrite_x=True)
+    return _pocketfft_dst(x, 1, (x.ndim - 1,), 0, x, 1, None)
+
 
 def timoshenko_blocks(beta, EI, kGA, m, rhoI):
     """Modal stiffness of the simply supported Timoshenko beam, mode by mode.
@@ -280,6 +294,7 @@ class Track:
         self._max_frequency = None
         self._sampling_key = None
         self._sampling = None
+        self._sampling_arrays = None
         self.origin = 0.0
 
     # ------------------------------------------------------------------ rail <-> sleepers
@@ -328,7 +343,7 @@ class Track:
         pads = np.zeros((6, N))
         fold_add(ru, rows, self._pad_k_scale, amp, *runs, pads)
         fold_add(rv, rows, self._pad_c_scale, amp, *runs, pads)
-        pads = scipy.fft.dst(pads, type=1, axis=-1, overwrite_x=True)  # rail side of the pad forces
+        pads = dst1_rows(pads)  # rail side of the pad forces
 
         block = self._sleeper_block
         f = np.empty(self.n_dof)
@@ -346,7 +361,7 @@ class Track:
         if nr == 8:  # deflection/rotation coupling of the two-branch Timoshenko blocks
             fr[0:4:2] += self._Kqp * ru[1:4:2]
             fr[1:4:2] += self._Kqp * ru[0:4:2]
-        unfold_add(scipy.fft.dst(pads, type=1, axis=-1, overwrite_x=True), rows, self._back_scale, amp, *runs, fr)
+        unfold_add(dst1_rows(pads), rows, self._back_scale, amp, *runs, fr)
         return f
 
     # ------------------------------------------------------------------ assembled matrices, statics
@@ -483,6 +498,9 @@ class Track:
         :meth:`contact_load` at the same points) evaluate the sines once; the row indices are
         kept while ``side`` stays the same.
         """
+        if self._same_arrays(x, side):
+            return self._sampling
+        arrays = (x, side) if type(x) is np.ndarray and type(side) is np.ndarray else None
         x = np.atleast_1d(np.asarray(x, dtype=float))
         side_array = np.asarray(side)
         # keys by value: the bytes (and shape, type) of the positions and of the sides, the origin
@@ -491,6 +509,7 @@ class Track:
         key = self._sampling_key
         same_side = key is not None and key[1] == side_key and key[0][0] == x.shape
         if same_side and key[0] == x_key:
+            self._sampling_arrays = self._array_key(*arrays) if arrays else None
             return self._sampling
         if self.origin:
             x = x - self.origin
@@ -504,7 +523,29 @@ class Track:
             rows = (six_rows, self._sampled_rows[six_rows])
         self._sampling_key = (x_key, side_key)
         self._sampling = (self._sines(x), *rows)
+        self._sampling_arrays = self._array_key(*arrays) if arrays else None
         return self._sampling
+
+    def _array_key(self, x, side):
+        """The quick key of :meth:`_same_arrays`: the argument arrays themselves, their shapes and
+        bytes, and the origin."""
+        return x, side, x.shape, side.shape, x.tobytes(), side.tobytes(), self.origin
+
+    def _same_arrays(self, x, side):
+        """Whether ``x`` and ``side`` are the arrays of the last sampling, unchanged (same objects,
+        shapes, bytes and origin): the test of a time step's repeated calls in about 1 us, before
+        the full key of :meth:`_sampled_shapes`."""
+        last = self._sampling_arrays
+        return (
+            last is not None
+            and x is last[0]
+            and side is last[1]
+            and x.shape == last[2]
+            and side.shape == last[3]
+            and self.origin == last[6]
+            and x.tobytes() == last[4]
+            and side.tobytes() == last[5]
+        )
 
     def _sines(self, x):
         """``sin(k theta_p)``, ``theta_p = pi x_p / L``, k = 1 ... n_modes, (points, n_modes).

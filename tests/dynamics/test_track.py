@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import scipy.fft
 import scipy.linalg
 import scipy.sparse.linalg
 from scipy.integrate import solve_ivp
@@ -389,12 +390,33 @@ def test_sampling_cache_compares_positions_by_value(values):
                 track.contact_load(x, sides, *F), Track(values, 15, 40).contact_load(x, sides, *F)
             )
             x += 0.1  # in place
+    # the quick test of repeated calls (same arrays): sides changed in place, or the origin moved
+    sides = side.copy()
+    track.rail_state_at(x, sides, u, v)
+    sides[:] = 1 - sides
+    np.testing.assert_array_equal(
+        track.rail_state_at(x, sides, u, v), Track(values, 15, 40).rail_state_at(x, sides, u, v)
+    )
+    moved = Track(values, 15, 40)
+    moved.origin = track.origin = 0.5
+    np.testing.assert_array_equal(track.rail_state_at(x, sides, u, v), moved.rail_state_at(x, sides, u, v))
     # the shapes by rotation against direct sines (rounding of arguments up to ~40 pi), and at
     # the production size (1440 modes: arguments up to 1440 pi, rounded to ~1e-12 in either)
     np.testing.assert_allclose(track._sines(x), np.sin(np.outer(x, track.beta)), rtol=0, atol=1e-13)
     long = Track(values, 359, 1440)
     x = rng.uniform(0, long.length, 8)
     np.testing.assert_allclose(long._sines(x), np.sin(np.outer(x, long.beta)), rtol=0, atol=3e-12)
+
+
+def test_dst1_rows_is_scipy_dst_bit_for_bit():
+    # internal_force's transform without scipy.fft's dispatch: the same numbers, in place
+    from dynamics.track.model import dst1_rows
+
+    x = np.random.default_rng(3).standard_normal((6, 119))
+    reference = scipy.fft.dst(x, type=1, axis=-1)
+    y = x.copy()
+    assert dst1_rows(y) is y
+    np.testing.assert_array_equal(y, reference)
 
 
 # ---------------------------------------------------------------- receptance
