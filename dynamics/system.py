@@ -283,16 +283,23 @@ def _creep_damping(side, yaw, contact, lever_y, arm, creepage, speed, head_heigh
 def _damping_gram(wheel, inverse_mass, rail, rail_inverse_mass, out):
     """``out = Q^T M^-1 Q`` (wheels x patches, same) for the factors of :func:`_creep_damping`:
     ``wheel^T W wheel`` with the wheels' inverse mass ``W`` (8, 6, 8, 6) plus ``rail^T G rail``
-    with the rail's, ``G`` (3, 8, 8) (:meth:`Track.point_inverse_mass`; none if empty)."""
+    with the rail's, ``G`` (3, 8, 8) (:meth:`Track.point_inverse_mass`; none if empty). The wheel
+    term of two wheels that share no vehicle DOF (``W`` block zero: other wheelsets) is skipped,
+    a sum of zeros."""
     n_wheels, n_patches = wheel.shape[1], wheel.shape[2]
     for k in range(n_wheels):
-        for j in range(n_patches):
-            for m in range(n_wheels):
+        for m in range(n_wheels):
+            coupled = False
+            for a in range(6):
+                for b in range(6):
+                    coupled = coupled or inverse_mass[k, a, m, b] != 0.0
+            for j in range(n_patches):
                 for i in range(n_patches):
                     value = 0.0
-                    for a in range(6):
-                        for b in range(6):
-                            value += wheel[a, k, j] * inverse_mass[k, a, m, b] * wheel[b, m, i]
+                    if coupled:
+                        for a in range(6):
+                            for b in range(6):
+                                value += wheel[a, k, j] * inverse_mass[k, a, m, b] * wheel[b, m, i]
                     if rail_inverse_mass.shape[0]:
                         for q in range(3):
                             value += rail[q, k, j] * rail_inverse_mass[q, k, m] * rail[q, m, i]
@@ -552,6 +559,7 @@ class CoupledSystem:
         self.wheelset_lateral_dofs = [vehicle.dof(f"wheelset_{i + 1}.lateral") for i in range(N_WHEELSETS)]
         self.spin_dofs = [vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)]
         self._inverse_mass, self._inverse_mass_key = None, None  # of wheel_inverse_mass
+        self._stacked = None, None, ((), ())  # the last contact state's arrays (_contact_arrays)
         self._set_out_of_roundness(out_of_roundness, initial_wheel_angle)
         if not (np.isfinite(traction_coefficient) and traction_coefficient >= 0):
             raise ValueError(f"traction_coefficient: expected a number >= 0, got {traction_coefficient!r}")
@@ -655,15 +663,17 @@ class CoupledSystem:
             force,
             moment,
         )
+        rows = tuple(contact), tuple(creepage)
+        self._stacked = (contact, creepage, rows)
         return ContactState(
-            **dict(zip(self.contact.FIELDS, contact)),
+            **dict(zip(self.contact.FIELDS, rows[0])),
             position=x,
             arm=arm,
             force=force,
             moment=moment,
-            creepage_longitudinal=creepage[0],
-            creepage_lateral=creepage[1],
-            creepage_spin=creepage[2],
+            creepage_longitudinal=rows[1][0],
+            creepage_lateral=rows[1][1],
+            creepage_spin=rows[1][2],
             creep_force_longitudinal=creep[0],
             creep_force_lateral=creep[1],
             spin_moment=creep[2],
@@ -709,8 +719,7 @@ class CoupledSystem:
     def _creep_damping_solver(self, c, held):
         P, n = self.n_patches, N_WHEELS * self.n_patches
         wheel, rail = np.empty((6, N_WHEELS, P)), np.empty((3, N_WHEELS, P))
-        creepage = np.array([c.creepage_longitudinal, c.creepage_lateral, c.creepage_spin])
-        contact = np.array([getattr(c, name) for name in self.contact.FIELDS])
+        contact, creepage = self._contact_arrays(c)
         yaw = c.wheel_rotation[:, 2]
         _creep_damping(
             SIDE_SIGN, yaw, contact, c.lever_y, c.arm, creepage, self.speed, self.geometry.head_height, wheel, rail
@@ -738,6 +747,23 @@ class CoupledSystem:
             return r
 
         return solve
+
+    def _contact_arrays(self, c):
+        """The contact fields (fields, wheels, patches) and creepages (3, wheels, patches) of ``c``
+        stacked: the arrays of the last :meth:`contact_state` while ``c``'s fields are still their
+        rows (the same objects), else stacked anew."""
+        contact, creepage, (contact_rows, creepage_rows) = self._stacked
+        names = self.contact.FIELDS
+        if (
+            contact is not None
+            and all(getattr(c, name) is row for name, row in zip(names, contact_rows))
+            and all(
+                a is b for a, b in zip((c.creepage_longitudinal, c.creepage_lateral, c.creepage_spin), creepage_rows)
+            )
+        ):
+            return contact, creepage
+        creepage = np.array([c.creepage_longitudinal, c.creepage_lateral, c.creepage_spin])
+        return np.array([getattr(c, name) for name in names]), creepage
 
     def _vehicle_mass(self, held):
         """The vehicle's masses, ``inf`` at the ``held`` DOFs."""

@@ -124,3 +124,19 @@ def test_forces_at_25_us_match_the_explicit_scheme_at_a_quarter_of_its_step(inpu
     diff_new = new["elastic"][0] - new["rigid"][0]
     diff_reference = reference["elastic"][0] - reference["rigid"][0]
     assert dynamic_error(diff_new, diff_reference) < 0.02
+
+
+def test_solver_takes_the_contact_state_it_is_given(inputs):
+    # the solver reuses the arrays of the last contact_state while the state's fields are theirs: a
+    # state computed earlier, or one with a field replaced, is stacked anew, bit for bit
+    case, settings = case_at(200.0, 2.5e-5)
+    system = build("damping", case, settings, **inputs).system
+    u, v = system.static_equilibrium()[:2]
+    rng = np.random.default_rng(4)
+    r = 1e-4 * rng.standard_normal(system.n_dof)
+    first = system.contact_state(0.0, u, v)
+    reference = system._creep_damping_solver(first, None)(r.copy(), 1e-5)
+    system.contact_state(1e-3, u, v + 1e-2)  # a later state
+    np.testing.assert_array_equal(system._creep_damping_solver(first, None)(r.copy(), 1e-5), reference)
+    first.f22 = 2.0 * first.f22
+    assert not np.array_equal(system._creep_damping_solver(first, None)(r.copy(), 1e-5), reference)
