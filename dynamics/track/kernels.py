@@ -80,6 +80,29 @@ def fold_runs(bins, signs):
 
 
 @numba.njit(cache=True)
+def fold_pads(ru, rv, rows, k_scale, c_scale, amp, runs, run_signs, out):
+    """The rail side of the pad forces at the DST-I bins, ``k w + c w_dot``: :func:`fold_add` of
+    the displacements ``ru`` with the gains ``k_scale``, then of the velocities ``rv`` with
+    ``c_scale``, in one call."""
+    fold_add(ru, rows, k_scale, amp, runs, run_signs, out)
+    fold_add(rv, rows, c_scale, amp, runs, run_signs, out)
+
+
+@numba.njit(cache=True)
+def shifted_sines(x, origin, scale, length, out):
+    """:func:`rotated_sines` of ``theta = (x - origin) scale`` into ``out``, if every ``x - origin``
+    lies in ``[0, length]``; returns whether they do (False for NaN), ``out`` untouched if not."""
+    theta = np.empty(x.size)
+    for p in range(x.size):
+        shifted = x[p] - origin
+        if not (0.0 <= shifted <= length):
+            return False
+        theta[p] = shifted * scale
+    rotated_sines(theta, out)
+    return True
+
+
+@numba.njit(cache=True)
 def rotated_sines(theta, out):
     """``out[p, k - 1] = sin(k theta[p])`` for k = 1 ... out.shape[1] by rotations (see :meth:`Track._sines`)."""
     c1, s1 = np.cos(theta), np.sin(theta)

@@ -97,11 +97,12 @@ from scipy.special import polygamma
 from dynamics.track import assembly, statics
 from dynamics.track.kernels import (
     fold_add,
+    fold_pads,
     fold_runs,
     load_rails,
-    rotated_sines,
     sample_gram,
     sample_rails,
+    shifted_sines,
     sleeper_forces,
     unfold_add,
 )
@@ -341,8 +342,7 @@ class Track:
         rows, runs = self._sampled_rows, self._fold_runs
         amp = self._amp6
         pads = np.zeros((6, N))
-        fold_add(ru, rows, self._pad_k_scale, amp, *runs, pads)
-        fold_add(rv, rows, self._pad_c_scale, amp, *runs, pads)
+        fold_pads(ru, rv, rows, self._pad_k_scale, self._pad_c_scale, amp, *runs, pads)
         pads = dst1_rows(pads)  # rail side of the pad forces
 
         block = self._sleeper_block
@@ -511,18 +511,17 @@ class Track:
         if same_side and key[0] == x_key:
             self._sampling_arrays = self._array_key(*arrays) if arrays else None
             return self._sampling
-        if self.origin:
-            x = x - self.origin
-        if x.size and not (x.min() >= 0.0 and x.max() <= self.length):  # also refuses NaN
+        sines = self._sines(x.ravel())
+        if sines is None:
             lo, hi = self.origin, self.origin + self.length
-            raise ValueError(f"Track: contact positions must lie in [{lo}, {hi}] m, got {x + lo}")
+            raise ValueError(f"Track: contact positions must lie in [{lo}, {hi}] m, got {x}")
         if same_side:
             rows = self._sampling[1:]
         else:
             six_rows = 2 * np.arange(3)[:, None] + self._side_index(side, x.size)[None, :]
             rows = (six_rows, self._sampled_rows[six_rows])
         self._sampling_key = (x_key, side_key)
-        self._sampling = (self._sines(x), *rows)
+        self._sampling = (sines, *rows)
         self._sampling_arrays = self._array_key(*arrays) if arrays else None
         return self._sampling
 
@@ -548,7 +547,8 @@ class Track:
         )
 
     def _sines(self, x):
-        """``sin(k theta_p)``, ``theta_p = pi x_p / L``, k = 1 ... n_modes, (points, n_modes).
+        """``sin(k theta_p)``, ``theta_p = pi (x_p - origin) / L``, k = 1 ... n_modes, (points,
+        n_modes); None if a point lies off the section (or is NaN), checked in the same pass.
 
         By rotation, ``sin((k + 1) theta) = sin(k theta) cos(theta) + cos(k theta) sin(theta)``
         (and the same for the cosine; :func:`rotated_sines`): two sine evaluations per point
@@ -556,8 +556,7 @@ class Track:
         rounding of the argument ``k theta`` of a direct evaluation (tested against ``np.sin``).
         """
         out = np.empty((x.size, self.n_modes))
-        rotated_sines(x * (np.pi / self.length), out)
-        return out
+        return out if shifted_sines(x, float(self.origin), np.pi / self.length, self.length, out) else None
 
     def _side_index(self, side, count):
         side = np.broadcast_to(np.asarray(side), (count,))

@@ -397,9 +397,12 @@ def test_sampling_cache_compares_positions_by_value(values):
     np.testing.assert_array_equal(
         track.rail_state_at(x, sides, u, v), Track(values, 15, 40).rail_state_at(x, sides, u, v)
     )
-    moved = Track(values, 15, 40)
-    moved.origin = track.origin = 0.5
-    np.testing.assert_array_equal(track.rail_state_at(x, sides, u, v), moved.rail_state_at(x, sides, u, v))
+    shifted, moved = Track(values, 15, 40), Track(values, 15, 40)
+    shifted.rail_state_at(x, sides, u, v)
+    moved.origin = shifted.origin = 0.5
+    np.testing.assert_array_equal(shifted.rail_state_at(x, sides, u, v), moved.rail_state_at(x, sides, u, v))
+    with pytest.raises(ValueError, match="must lie in"):
+        shifted.rail_state_at(x + shifted.length, sides, u, v)
     # the shapes by rotation against direct sines (rounding of arguments up to ~40 pi), and at
     # the production size (1440 modes: arguments up to 1440 pi, rounded to ~1e-12 in either)
     np.testing.assert_allclose(track._sines(x), np.sin(np.outer(x, track.beta)), rtol=0, atol=1e-13)
