@@ -81,6 +81,7 @@ of :mod:`dynamics.integrate`). The rest of the creep law (longitudinal and spin 
 coupling through the saturation) stays explicit.
 """
 
+import operator
 from dataclasses import dataclass
 
 import numba
@@ -559,7 +560,10 @@ class CoupledSystem:
         self.wheelset_lateral_dofs = [vehicle.dof(f"wheelset_{i + 1}.lateral") for i in range(N_WHEELSETS)]
         self.spin_dofs = [vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)]
         self._inverse_mass, self._inverse_mass_key = None, None  # of wheel_inverse_mass
-        self._stacked = None, None, ((), ())  # the last contact state's arrays (_contact_arrays)
+        # the last contact state's stacked arrays and their rows, the fields of a state (_contact_arrays)
+        self._stacked = None, None, ()
+        stacked = (*_FIELDS, "creepage_longitudinal", "creepage_lateral", "creepage_spin")
+        self._stacked_fields = operator.attrgetter(*stacked)
         self._set_out_of_roundness(out_of_roundness, initial_wheel_angle)
         if not (np.isfinite(traction_coefficient) and traction_coefficient >= 0):
             raise ValueError(f"traction_coefficient: expected a number >= 0, got {traction_coefficient!r}")
@@ -663,17 +667,18 @@ class CoupledSystem:
             force,
             moment,
         )
-        rows = tuple(contact), tuple(creepage)
+        rows = (*contact, *creepage)
         self._stacked = (contact, creepage, rows)
+        n_fields = contact.shape[0]
         return ContactState(
-            **dict(zip(self.contact.FIELDS, rows[0])),
+            **dict(zip(self.contact.FIELDS, rows[:n_fields])),
             position=x,
             arm=arm,
             force=force,
             moment=moment,
-            creepage_longitudinal=rows[1][0],
-            creepage_lateral=rows[1][1],
-            creepage_spin=rows[1][2],
+            creepage_longitudinal=rows[n_fields],
+            creepage_lateral=rows[n_fields + 1],
+            creepage_spin=rows[n_fields + 2],
             creep_force_longitudinal=creep[0],
             creep_force_lateral=creep[1],
             spin_moment=creep[2],
@@ -752,18 +757,12 @@ class CoupledSystem:
         """The contact fields (fields, wheels, patches) and creepages (3, wheels, patches) of ``c``
         stacked: the arrays of the last :meth:`contact_state` while ``c``'s fields are still their
         rows (the same objects), else stacked anew."""
-        contact, creepage, (contact_rows, creepage_rows) = self._stacked
-        names = self.contact.FIELDS
-        if (
-            contact is not None
-            and all(getattr(c, name) is row for name, row in zip(names, contact_rows))
-            and all(
-                a is b for a, b in zip((c.creepage_longitudinal, c.creepage_lateral, c.creepage_spin), creepage_rows)
-            )
-        ):
+        contact, creepage, rows = self._stacked
+        fields = self._stacked_fields(c)
+        if contact is not None and all(map(operator.is_, fields, rows)):
             return contact, creepage
-        creepage = np.array([c.creepage_longitudinal, c.creepage_lateral, c.creepage_spin])
-        return np.array([getattr(c, name) for name in names]), creepage
+        n_fields = len(_FIELDS)
+        return np.array(fields[:n_fields]), np.array(fields[n_fields:])
 
     def _vehicle_mass(self, held):
         """The vehicle's masses, ``inf`` at the ``held`` DOFs."""
