@@ -409,6 +409,10 @@ def test_non_positive_curvature_sum_is_clamped_and_counted(setup):
     state = contact.evaluate(0.0, r0 - deepest - 50e-6, 0.0, 0.0, 0.0, 0.0)
     used = np.isfinite(state["separation"])
     assert used.sum() == 2 and contact.clamped_curvatures == 2
+    # the same pose again: the kept patches, a new array, the clamped ones counted again
+    again = contact.evaluate(0.0, r0 - deepest - 50e-6, 0.0, 0.0, 0.0, 0.0)
+    assert contact.clamped_curvatures == 4
+    assert all(np.array_equal(again[k], state[k]) and again[k] is not state[k] for k in state)
     assert all(np.all(np.isfinite(v)) for v in state.values() if v is not state["separation"])
     np.testing.assert_allclose(state["B"][used], state["A"][used] / CURVATURE_RATIO_LIMIT, rtol=1e-12)
     loaded = state["normal_force"] > 0
