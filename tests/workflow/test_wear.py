@@ -181,3 +181,18 @@ def test_the_report_section_lists_every_case_and_the_floor_beside_the_comparison
     assert "- EW - RW (ew - rw): largest difference of growth" in text
     assert "- floor (EW with bending modes x50) - RW (ew - rw)" in text
     assert "constant-frequency law, rigid" in text and "peak orders" in text
+
+
+def test_the_archived_polygon_drops_only_what_its_orders_give():
+    from wear import WheelOutOfRoundness
+
+    ds = synthetic_polygon("rw", "rigid", iterations=2)
+    reduced = load_script("build_archive").reduce_polygon(ds)
+    assert "radius_deviation" not in reduced and "angle" not in reduced.dims
+    for name in ("amplitude", "phase", "growth_rate_db", "distance", "nominal_radius"):
+        np.testing.assert_array_equal(reduced[name].values, ds[name].values)
+    last = reduced.isel(iteration=-1, wheel=0)
+    wheel = WheelOutOfRoundness(float(last["nominal_radius"]), last["amplitude"].values, last["phase"].values)
+    np.testing.assert_allclose(
+        wheel.deviation(ds["angle"].values), ds["radius_deviation"].isel(iteration=-1, wheel=0), rtol=0, atol=1e-18
+    )

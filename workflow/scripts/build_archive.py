@@ -239,6 +239,15 @@ def force_of_channel(source, channel):
         )
 
 
+def reduce_polygon(ds):
+    """A wear loop's polygon dataset without ``radius_deviation`` around the circumference, which its
+    order amplitudes and phases give (``wear.roughness.WheelOutOfRoundness.deviation``) and which
+    nothing downstream reads: 85 % of the file."""
+    out = ds.drop_vars("radius_deviation").drop_dims("angle")
+    out.attrs["archive_reduction"] = "radius_deviation dropped: sum_n amplitude cos(n angle + phase)"
+    return out
+
+
 def main(
     inputs,
     runs,
@@ -259,8 +268,8 @@ def main(
     ``sensitivity``: ``{"wheelset_modes": path, "elastic": {case: path}}`` or None;
     ``extra_runs``: ``{case: {model: path}}`` of the decomposition's EW-qs and stiff-pair runs and
     the model variants' runs, or None; ``stability``: paths of the stability datasets
-    (``results/stability/*.nc``) and ``wear`` those of the wear loop (``results/wear/{case}/polygon.nc``),
-    copied whole.
+    (``results/stability/*.nc``), copied whole, and ``wear`` those of the wear loop
+    (``results/wear/{case}/polygon.nc``), without the radius deviation (:func:`reduce_polygon`).
     """
     logging.basicConfig(filename=log_path, level=logging.INFO, format="%(asctime)s %(message)s", force=True)
     root = Path(root)
@@ -275,7 +284,8 @@ def main(
         written.append(target)
     for path in wear:
         target = root / WEAR.format(case=Path(path).parent.name)
-        atomic_write(target, lambda tmp, source=path: shutil.copyfile(source, tmp))
+        with xr.open_dataset(path) as ds:
+            write_netcdf(reduce_polygon(ds.load()), target)
         written.append(target)
     for path in parameter_sets:  # pipeline-written parameter sets, byte copies in the same layout
         target = root / Path(path).resolve().relative_to(root.resolve().parent)
