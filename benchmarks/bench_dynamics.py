@@ -105,8 +105,9 @@ def main():
     parser.add_argument(
         "--track-window",
         nargs="+",
-        default=["none"],
-        help="dynamics.track_window [m] of the runs, 'none' for the full-length section (several: compared)",
+        default=None,
+        help="dynamics.track_window [m] of the runs, 'none' for the full-length section (several: compared); "
+        "default the configured one",
     )
     args = parser.parse_args()
     config = CONFIG
@@ -137,7 +138,10 @@ def main():
     )
     steps = [(dt, False) for dt in (args.time_step or [production["time_step"]])]
     steps += [(dt, True) for dt in args.explicit_time_step]
-    windows = [None if w == "none" else float(w) for w in args.track_window]
+    if args.track_window is None:
+        windows = [CONFIG["dynamics"].get("track_window")]
+    else:
+        windows = [None if w == "none" else float(w) for w in args.track_window]
     rates = {}
     for model in ("rigid", "elastic"):
         for window in windows:
@@ -145,6 +149,8 @@ def main():
                 rates[model, dt, explicit, window], built = measure(
                     args, case, dict(settings, track_window=window), values, wheel, rail, modes, model, dt, explicit
                 )
+        if built.window is not None:  # the runs left the section moved on: back to where the state is
+            built.window.reset()
         profile = cProfile.Profile()
         profile.enable()
         for k in range(2000):  # where the time goes: the acceleration function, profiled
