@@ -196,3 +196,28 @@ def test_the_archived_polygon_drops_only_what_its_orders_give():
     np.testing.assert_allclose(
         wheel.deviation(ds["angle"].values), ds["radius_deviation"].isel(iteration=-1, wheel=0), rtol=0, atol=1e-18
     )
+
+
+@pytest.mark.slow
+def test_halving_the_wear_step_changes_the_dominant_growth_by_less_than_5_percent(tmp_path):
+    # The coupled loop with braked wheels (mu_t = -0.03: the orders grow) and the step limit
+    # max_fraction 0.2 against 0.1: the first iteration is the same run (same state, same wheel
+    # angles), the second starts from a step or half a step of wear, with the same angles: the mean
+    # growth rate of the dominant order over the eight wheels differs by less than 5 % (measured:
+    # order 18, 0.09 %)
+    case = {"speed_kmh": 300.0, "model": "rigid", "traction_coefficient": -0.03}
+    rates = []
+    for fraction in (0.2, 0.1):
+        wear = short_wear(
+            iterations=2, block=2, record_revolutions=2, step={**CONFIG["wear"]["step"], "max_fraction": fraction}
+        )
+        output = tmp_path / f"{fraction}.nc"
+        wear_block.main(inputs(), str(output), "probe", case, wear, CONFIG["dynamics"], 0, str(tmp_path / "b.log"))
+        with xr.open_dataset(output) as ds:
+            rates.append(ds["growth_rate"].isel(iteration=slice(0, 2)).mean("wheel").values)
+            steps = ds["step_distance"].values
+    np.testing.assert_array_equal(rates[0][0], rates[1][0])
+    dominant = int(np.argmax(rates[0][0]))
+    assert rates[0][0][dominant] > 0
+    assert abs(rates[1][1][dominant] / rates[0][1][dominant] - 1.0) < 0.05
+    assert steps[0] > 0
