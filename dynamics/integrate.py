@@ -49,6 +49,34 @@ damping rate (the roots have product ``(2 - x) / (2 + x)``), where the explicit 
 far below it (it leaves the explicit bound). The caller applies ``(I + s M^-1 C)^-1`` itself,
 cheaply when ``C`` is of low rank (Woodbury).
 
+Implicit diagonal stiffness (``stiffness_filter``). The stiff, lightly coupled DOFs of a model
+(the high modes of a modal rail, a very stiff elastic mode) bound the explicit step by their own
+frequency, far above the band of interest. Taking the diagonal part ``K_d`` of their stiffness at
+the displacement the central-difference recurrence reaches with weights ``(beta, 1 - 2 beta,
+beta)`` over ``(u_{n+1}, u_n, u_{n-1})`` (Newmark's average of the displacement; ``u_n + beta dt^2
+a~_n`` in the recurrence ``u_{n+1} - 2 u_n + u_{n-1} = dt^2 a~_n`` of ``psi = phi = 1/2``) gives
+``(M + beta dt^2 K_d) a~_n = f_n - K_d u_n``, i.e. the plain acceleration scaled per DOF:
+
+    a~_n = D a_n,    D_i = 1 / (1 + beta_i omega_i^2 dt^2),    omega_i^2 = K_ii / M_ii.
+
+On a DOF's own stiffness the recurrence becomes ``delta^2 u = -Omega^2 / (1 + beta Omega^2) u``
+(``Omega = omega_i dt``): stable for any ``Omega`` when ``beta >= 1/4``, with the effective
+``Omega_eff = Omega / sqrt(1 + beta Omega^2) < 1 / sqrt(beta)``, which leaves the explicit rest
+(couplings, contact) the margin up to 2. Static displacements are exact (``delta^2 u = 0`` gives
+``K u = f``). :func:`implicit_stiffness_filter` builds ``D`` with ``beta_i = beta`` on the DOFs
+with ``Omega_i`` above a threshold (1: the DOFs below it, e.g. everything below 2.5 kHz at 62.5
+us, keep the plain scheme and its ``Omega^2 / 24`` frequency error) and 0 elsewhere. Under
+``implicit_damping`` the filter and the damping combine as ``(M + beta dt^2 K_d + (dt/2) C)``:
+``a~_n = a~_{n-1} + (I + (dt/2) D M^-1 C)^-1 (D a_n - a~_{n-1})``, so the caller's solver must
+apply ``D M^-1`` in place of ``M^-1``.
+
+Centred velocity. The velocity of the update is the two-step Adams-Bashforth integral of the
+acceleration, which lags the displacement recurrence's own, centred, velocity ``(u_{n+1} -
+u_{n-1}) / (2 dt) = v_n + (dt / 2)(a~_n - a~_{n-1})`` (from the two updates) by about ``dt^2 /
+2`` times the rate of the acceleration; the implicit damping takes its forces at the centred one.
+:func:`integrate` hands the centred velocity to ``callback`` (and stores it): a velocity-dependent
+output (a creep force) recorded at it is the force of the step, the implicit damping included.
+
 The module knows nothing about railways: it integrates any first-order-in-time pair
 ``(u, v)`` of equal-length float arrays.
 
@@ -57,6 +85,8 @@ References
 Zhai, W. (1996). Two simple fast integration methods for large-scale dynamic problems in
 engineering. Int. J. Numer. Meth. Engng 39, 4199-4214 (key ``zhai1996``), eqs. for the
 "new fast explicit method"; start-up and parameter choice as in the reference notes, section 7.
+Newmark, N. M. (1959). A method of computation for structural dynamics. J. Eng. Mech. Div. ASCE
+85, 67-94: the ``beta`` average of the displacement, unconditionally stable for ``beta >= 1/4``.
 """
 
 from dataclasses import dataclass
@@ -289,6 +319,41 @@ def check_time_step(dt, omega_max, psi=0.5, phi=0.5):
     return Omega / Omega_max
 
 
+IMPLICIT_BETA = 0.3
+"""Newmark ``beta`` [1] of the implicit diagonal stiffness (module docstring): above the 1/4 of
+unconditional stability, so that a stiff DOF keeps ``Omega_eff < 1 / sqrt(0.3) = 1.83``."""
+
+IMPLICIT_THRESHOLD = 1.0
+"""``omega dt`` [1] above which a DOF's diagonal stiffness is taken implicitly (module docstring)."""
+
+
+def implicit_stiffness_filter(stiffness_rate, dt, beta=IMPLICIT_BETA, threshold=IMPLICIT_THRESHOLD):
+    """Per-DOF factor ``D = 1 / (1 + beta_i omega_i^2 dt^2)`` of the implicit diagonal stiffness.
+
+    Parameters
+    ----------
+    stiffness_rate : array_like (n,) [s-2]
+        ``omega_i^2 = K_ii / M_ii``, the diagonal of ``M^-1 K`` (0 for a DOF without stiffness or a
+        first-order state).
+    dt : float [s]
+    beta : float [1]
+        Newmark's ``beta`` on the DOFs above the threshold (at least 1/4).
+    threshold : float [1]
+        ``omega_i dt`` from which a DOF is filtered; below it ``D_i = 1`` (the plain scheme).
+
+    Returns
+    -------
+    ndarray (n,) [1], in (0, 1]
+    """
+    rate = np.asarray(stiffness_rate, dtype=float)
+    if not (np.all(np.isfinite(rate)) and np.all(rate >= 0)):
+        raise ValueError("stiffness_rate must be finite and non-negative [s-2]")
+    if not beta >= 0.25:
+        raise ValueError(f"beta must be at least 1/4 for an unconditionally stable stiffness, got {beta}")
+    Omega2 = rate * dt * dt
+    return 1.0 / (1.0 + np.where(Omega2 > threshold**2, beta, 0.0) * Omega2)
+
+
 # --------------------------------------------------------------------------------------------
 # The integrator
 # --------------------------------------------------------------------------------------------
@@ -312,6 +377,8 @@ class ZhaiIntegrator:
       s)`` returns ``(I + s M^-1 C)^-1 r`` (it may overwrite ``r`` and return it) for the
       damping ``C`` of that state, and the integrator steps with the filtered acceleration of
       the module docstring ("Implicit damping"); ``a`` and ``a_prev`` then hold filtered values.
+    * With a ``stiffness_filter`` ``D``, the integrator steps with ``D a`` (module docstring,
+      "Implicit diagonal stiffness"), and ``solve`` must return ``(I + s D M^-1 C)^-1 r``.
 
     Parameters
     ----------
@@ -329,6 +396,8 @@ class ZhaiIntegrator:
         Number of trailing entries that are first-order states (module docstring).
     implicit_damping : bool
         Whether ``acceleration`` also returns the solver of its damping (see above).
+    stiffness_filter : array_like (n,), optional
+        ``D`` of :func:`implicit_stiffness_filter` for this ``dt``; None: the plain scheme.
 
     Attributes
     ----------
@@ -339,7 +408,19 @@ class ZhaiIntegrator:
         Displacement, velocity, acceleration at ``t`` and acceleration one step earlier.
     """
 
-    def __init__(self, acceleration, t0, u0, v0, dt, psi=0.5, phi=0.5, first_order=0, implicit_damping=False):
+    def __init__(
+        self,
+        acceleration,
+        t0,
+        u0,
+        v0,
+        dt,
+        psi=0.5,
+        phi=0.5,
+        first_order=0,
+        implicit_damping=False,
+        stiffness_filter=None,
+    ):
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"time step dt must be a positive number [s], got {dt}")
         for name, value in (("psi", psi), ("phi", phi)):
@@ -360,6 +441,12 @@ class ZhaiIntegrator:
         self.phi = float(phi)
         self.n = 0
         self.implicit_damping = bool(implicit_damping)
+        self.stiffness_filter = None
+        if stiffness_filter is not None:
+            D = np.array(stiffness_filter, dtype=float).ravel()
+            if D.shape != self.u.shape or not np.all((D > 0) & (D <= 1)):
+                raise ValueError(f"stiffness_filter must hold {self.u.size} factors in (0, 1], got shape {D.shape}")
+            self.stiffness_filter = D
         self.a = self._evaluate(self.t, np.empty_like(self.u), None)
         self.a_prev = self.a.copy()
 
@@ -371,10 +458,13 @@ class ZhaiIntegrator:
             a, solve = a
         if np.shape(a) != self.u.shape:
             raise ValueError(f"acceleration(t, u, v) returned shape {np.shape(a)}, expected {self.u.shape}")
-        if not self.implicit_damping or previous is None:
+        if self.stiffness_filter is None:
             np.copyto(out, a)
+        else:
+            np.multiply(a, self.stiffness_filter, out=out)
+        if not self.implicit_damping or previous is None:
             return out
-        np.subtract(a, previous, out=out)
+        np.subtract(out, previous, out=out)
         correction = solve(out, 0.5 * self.dt)
         np.add(previous, correction, out=out)
         return out
@@ -388,6 +478,16 @@ class ZhaiIntegrator:
         self.n += 1
         self.t = self.t0 + self.n * self.dt
         self.a, self.a_prev = self._evaluate(self.t, a_prev, a), a
+
+    def centred_velocity(self):
+        """``v_n + (dt / 2)(a_n - a_{n-1})`` of the second-order entries, the centred velocity
+        ``(u_{n+1} - u_{n-1}) / (2 dt)`` of the displacement recurrence (module docstring, ``psi
+        = phi = 1/2``; ``v_0`` at the start); the first-order states as they are. A new array."""
+        w = self.v.copy()
+        if self.n:
+            m = self.n_second
+            w[:m] += (0.5 * self.dt) * (self.a[:m] - self.a_prev[:m])
+        return w
 
     def snapshot(self):
         """Copy of the state ``(n, u, v, a, a_prev)``, to :meth:`restore` later."""
@@ -486,6 +586,7 @@ def integrate(
     first_order=0,
     implicit_damping=False,
     remap=None,
+    stiffness_filter=None,
 ):
     """Integrate ``u'' = acceleration(t, u, u')`` over ``t_span`` with Zhai's method.
 
@@ -509,10 +610,11 @@ def integrate(
     stride : int
         Store (and call ``callback``) every ``stride``-th step, starting with step 0.
     save : sequence of {"u", "v", "a"}
-        Quantities to store in the result; ``()`` stores times only (use ``callback``).
+        Quantities to store in the result (``v`` the centred velocity); ``()`` stores times only
+        (use ``callback``).
     callback : callable, optional
-        ``callback(t, u, v, a)`` at each stored step; the arrays are the live state (copy them
-        to keep them).
+        ``callback(t, u, v, a)`` at each stored step; ``u``, ``a`` are the live state (copy them
+        to keep them), ``v`` the centred velocity (:meth:`ZhaiIntegrator.centred_velocity`).
     dof_names : sequence of str, optional
         Names of the degrees of freedom, used in error messages.
     max_displacement : float or array_like (n,), optional
@@ -536,6 +638,9 @@ def integrate(
         applied in place to the displacement, the velocity and the two accelerations that the
         next step uses, True if it changed them. Called at each check once the state passed it,
         so that the replay after a failed check starts from a state in the coordinates in force.
+    stiffness_filter : array_like (n,), optional
+        ``D`` of :func:`implicit_stiffness_filter`: the implicit diagonal stiffness (module
+        docstring); ``omega_max`` is then that of the filtered system.
 
     Returns
     -------
@@ -569,7 +674,7 @@ def integrate(
         raise ValueError(f"max_displacement must be positive, got {max_displacement}")
     if omega_max is not None:
         check_time_step(dt, omega_max, psi, phi)
-    solver = ZhaiIntegrator(acceleration, t0, u0, v0, dt, psi, phi, first_order, implicit_damping)
+    solver = ZhaiIntegrator(acceleration, t0, u0, v0, dt, psi, phi, first_order, implicit_damping, stiffness_filter)
     if dof_names is not None and len(dof_names) != solver.u.size:
         raise ValueError(f"dof_names has {len(dof_names)} names for {solver.u.size} degrees of freedom")
 
@@ -582,10 +687,11 @@ def integrate(
     stores = {q: np.empty((n_out, solver.u.size)) for q in save}
 
     def record(k):
+        v = solver.centred_velocity()
         for q, store in stores.items():
-            store[k] = getattr(solver, q)
+            store[k] = v if q == "v" else getattr(solver, q)
         if callback is not None:
-            callback(solver.t, solver.u, solver.v, solver.a)
+            callback(solver.t, solver.u, v, solver.a)
 
     record(0)
     good = solver.snapshot()

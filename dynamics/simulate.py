@@ -27,7 +27,7 @@ from dynamics.contact.model import centred_contact, contact_tangent_stiffness
 from dynamics.contact.multipoint import MultiPointContact
 from dynamics.excitation import SampledIrregularity, excitation_from_config
 from dynamics.gyroscopic import gyroscopic_coefficients
-from dynamics.integrate import CHECK_EVERY, check_time_step, integrate
+from dynamics.integrate import CHECK_EVERY, check_time_step, implicit_stiffness_filter, integrate
 from dynamics.stability import (
     GROWTH_FACTOR,
     GROWTH_RATE_LIMIT,
@@ -97,6 +97,9 @@ class BuiltCase:
     ``explicit``: all of the acceleration explicit."""
     window: TrackWindow | None = None
     """The moving track section (``dynamics.track_window``), None for the full-length one."""
+    stiffness_filter: np.ndarray | None = None
+    """``D`` (n_dof,) of the implicit diagonal stiffness at the time step
+    (:func:`dynamics.integrate.implicit_stiffness_filter`), None when no DOF needs it."""
 
 
 WHEELSET_MODELS = {
@@ -120,11 +123,15 @@ EXPLICIT_CREEP_FRACTION = 0.8
 implicitly (:func:`dynamics.integrate.integrate`, ``implicit_damping``): below it the explicit
 step is stable with margin and costs less (no damping solve, about 0.3 of a step's time)."""
 
-MODAL_STEP_LIMIT = 1.0
-"""Largest ``omega dt`` [1] of an elastic wheelset mode. The undamped bound of Zhai's method is 2,
-but a mode coupled to the contact (creep damping and the patches' stiffness on the tread) is
-handled explicitly: the stiff pair at ``omega dt = 1.84`` (frequencies x 100 at 25 us) was
-measured unstable at 400 km/h (floor 268 N against 0.035 N at half the step)."""
+MODAL_STEP_LIMIT = 1.6
+"""Largest ``omega dt`` [1] of an elastic wheelset mode as stepped, ``omega dt sqrt(D)`` with the
+implicit diagonal stiffness ``D`` (:func:`dynamics.integrate.implicit_stiffness_filter`; ``D = 1``
+below ``omega dt = 1``). The undamped bound of Zhai's method is 2, but a mode coupled to the contact
+(creep damping and the patches' stiffness on the tread) sees those explicitly: with its own
+stiffness explicit, the stiff pair at ``omega dt = 1.84`` (frequencies x 100 at 25 us) was measured
+unstable at 400 km/h (floor 268 N against 0.035 N at half the step); with it implicit, the pair x 50
+at 83.3 us (``omega dt = 2.45``, stepped 1.57) gave the floor of 25 us at 500 km/h (0.049 N RMS
+against 0.048 N)."""
 
 WHEEL_KINEMATICS = ("fe_tread", "axle_slope")
 """How an elastic wheelset moves its wheels (:mod:`dynamics.wheelset`): with the FE tread motion
@@ -531,11 +538,11 @@ def build(
         ]
     if variant["elastic"]:
         omega = float(np.sqrt(np.max(np.diag(wheelsets[0].stiffness))))  # modal block: omega^2
-        omega_dt = omega * dt
+        omega_dt = omega * dt * float(np.sqrt(implicit_stiffness_filter([omega**2], dt)[0]))  # as stepped
         if omega_dt > MODAL_STEP_LIMIT:
             raise CaseError(
                 f"case '{case_name}', model {model}: the elastic wheelset's highest mode "
-                f"({omega / (2.0 * np.pi):.6g} Hz, frequency factor {factor:g}) has omega dt = "
+                f"({omega / (2.0 * np.pi):.6g} Hz, frequency factor {factor:g}) is stepped at omega dt = "
                 f"{omega_dt:.3g} at dt = {dt:g} s, above {MODAL_STEP_LIMIT:g}; lower "
                 "dynamics.floor_frequency_factor or the case's time_step"
             )
@@ -626,21 +633,34 @@ def build(
         raise CaseError(f"case '{case_name}': {exc}") from exc
     u0, v0, wheel_load = system.static_equilibrium()
 
-    # stability: the track's highest mode, and the wheel on its Hertz spring over the rail modes
+    # the DOFs above the step's band (omega dt > 1: the high rail modes, a very stiff elastic mode)
+    # take their own stiffness implicitly (dynamics.integrate, "Implicit diagonal stiffness")
+    stiffness_filter = implicit_stiffness_filter(system.stiffness_rate(), dt)
+    if np.all(stiffness_filter == 1.0):
+        stiffness_filter = None
+    system.set_stiffness_filter(stiffness_filter)
+    track_filter = None if stiffness_filter is None else stiffness_filter[system.track_slice]
+
+    # stability, as stepped: the track's highest mode, and the wheel on its Hertz spring over the
+    # rail modes (each rail mode's inverse mass times its D)
     static = system.contact_state(0.0, u0, v0)
     k_hertz = contact_tangent_stiffness(contact, 2.0 * np.max(wheel_load), relative_lateral=eta0).normal_stiffness
     m_wheel = 0.5 * vehicle_values["wheelset_mass"]
-    omega_contact = np.sqrt(
-        k_hertz * (1.0 / m_wheel + 2.0 * track.n_modes / (track_values["rail_mass_per_length"] * track.length))
-    )
-    omega_max = max(2 * np.pi * track.max_frequency, omega_contact, np.sqrt(np.max(np.diag(vehicle.K) / vehicle.mass)))
+    omega_contact = np.sqrt(k_hertz * (1.0 / m_wheel + track.vertical_point_inverse_mass(track_filter)))
+    vehicle_rate = np.diag(vehicle.K) / vehicle.mass
+    if stiffness_filter is None:
+        f_track = track.max_frequency
+    else:
+        f_track = track.filtered_max_frequency(track_filter)
+        vehicle_rate = vehicle_rate * stiffness_filter[system.vehicle_slice]
+    omega_max = max(2 * np.pi * f_track, omega_contact, np.sqrt(np.max(vehicle_rate)))
     check_time_step(dt, omega_max, 0.5, 0.5)
     # the creep forces damp the light rail head laterally like a dashpot f22 / V; the velocity
     # update of Zhai's scheme (psi = phi = 1/2) is two-step Adams-Bashforth, stable for a damper
     # of rate gamma only while gamma dt < 1 (real-axis interval of AB2): from
     # EXPLICIT_CREEP_FRACTION of that bound on, the lateral creep damping (wheel and rail head) is
     # implicit in the integration (run; dynamics.system "Implicit creep damping")
-    head_mass = track.lateral_point_mass(track_values["rail_centroid_below_head"])
+    head_mass = track.lateral_point_mass(track_values["rail_centroid_below_head"], track_filter)
     lateral_rate = np.max(static.total("f22")) / (speed * head_mass)  # a wheel's patches share the rail head
     creep_damping = "implicit" if lateral_rate * dt >= EXPLICIT_CREEP_FRACTION else "explicit"
     # the longitudinal one, f11 / V on the wheels' longitudinal and spin motion, is always explicit
@@ -681,6 +701,7 @@ def build(
         contact_model=contact_model,
         creep_damping=creep_damping,
         window=track_window,
+        stiffness_filter=stiffness_filter,
     )
 
 
@@ -749,6 +770,7 @@ def run(built, settings, *, progress=False):
             first_order=system.n_first_order,
             implicit_damping=implicit,
             remap=remap,
+            stiffness_filter=built.stiffness_filter,
         )
     except ContactTableExit as exc:
         raise ContactTableExit(_contact_exit_message(failure, records, exc)) from exc.__cause__
@@ -997,6 +1019,7 @@ def _dataset(built, records, output_step):
         gyroscopic=system.gyroscopic,
         contact_model=built.contact_model,
         creep_damping=built.creep_damping,
+        implicit_stiffness_dofs=0 if built.stiffness_filter is None else int(np.sum(built.stiffness_filter < 1.0)),
         contact_patches_per_wheel=system.n_patches,
         yaw_dampers=veh.n_maxwell,
         traction_coefficient=system.traction_coefficient,

@@ -79,6 +79,11 @@ small dense solve), with which :func:`dynamics.integrate.integrate` (``implicit_
 steps the damping implicitly (central-difference damping, stable at any rate; module docstring
 of :mod:`dynamics.integrate`). The rest of the creep law (longitudinal and spin creepages, the
 coupling through the saturation) stays explicit.
+
+Implicit diagonal stiffness. The integrator may step the stiff DOFs' own stiffness implicitly
+(:func:`dynamics.integrate.implicit_stiffness_filter` of :meth:`CoupledSystem.stiffness_rate`, the
+high rail modes and a very stiff elastic mode): it scales the acceleration by ``D``, and the
+creep damping's solver then applies ``D M^-1`` (:meth:`CoupledSystem.set_stiffness_filter`).
 """
 
 import operator
@@ -560,6 +565,8 @@ class CoupledSystem:
         self.wheelset_lateral_dofs = [vehicle.dof(f"wheelset_{i + 1}.lateral") for i in range(N_WHEELSETS)]
         self.spin_dofs = [vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)]
         self._inverse_mass, self._inverse_mass_key = None, None  # of wheel_inverse_mass
+        self.stiffness_filter = None  # the integrator's D (set_stiffness_filter)
+        self._filters = None, None  # its vehicle and track parts
         # the last contact state's stacked arrays and their rows, the fields of a state (_contact_arrays)
         self._stacked = None, None, ()
         stacked = (*_FIELDS, "creepage_longitudinal", "creepage_lateral", "creepage_spin")
@@ -592,6 +599,23 @@ class CoupledSystem:
             for k, w in enumerate(wheels):
                 coefficient[k, : np.size(w.amplitudes)] = np.asarray(w.amplitudes) * np.exp(1j * np.asarray(w.phases))
             self._orders = coefficient
+
+    def stiffness_rate(self):
+        """``K_ii / M_ii`` (n_dof,) [s-2]: the diagonal of ``M^-1 K`` of the vehicle and of the
+        track, 0 for the Maxwell states; the input of
+        :func:`dynamics.integrate.implicit_stiffness_filter`."""
+        track = self.track.stiffness_diagonal() / self.track.mass if self.track.n_dof else np.zeros(0)
+        return np.concatenate([np.diag(self.vehicle.K) / self.vehicle.mass, track, np.zeros(self.n_first_order)])
+
+    def set_stiffness_filter(self, D):
+        """The integrator's stiffness filter ``D`` (n_dof,), or None, for the creep damping's solver,
+        which then applies ``D M^-1`` (:meth:`acceleration_and_damping`)."""
+        self.stiffness_filter = None if D is None else np.asarray(D, dtype=float)
+        if self.stiffness_filter is None:
+            self._filters = None, None
+        else:
+            self._filters = self.stiffness_filter[self.vehicle_slice], self.stiffness_filter[self.track_slice]
+        self._inverse_mass, self._inverse_mass_key = None, None
 
     # ------------------------------------------------------------------ kinematics
     def positions(self, t):
@@ -716,7 +740,8 @@ class CoupledSystem:
         damping ``C`` of the contact patches (module docstring, "Implicit creep damping"), by
         Woodbury's identity: ``r - M^-1 Q (I / s + Q^T M^-1 Q)^-1 Q^T r`` with ``C = Q Q^T`` of
         rank (wheels x patches). The vehicle DOFs ``held`` (indices; kept at rest by the caller)
-        count as infinitely heavy.
+        count as infinitely heavy. With a stiffness filter (:meth:`set_stiffness_filter`) ``D M^-1``
+        takes the place of ``M^-1``.
         """
         a, c = self._acceleration(t, u, v)
         return a, self._creep_damping_solver(c, held)
@@ -729,8 +754,9 @@ class CoupledSystem:
         _creep_damping(
             SIDE_SIGN, yaw, contact, c.lever_y, c.arm, creepage, self.speed, self.geometry.head_height, wheel, rail
         )
+        track_filter = self._filters[1]
         if self.track.n_dof:  # the rail's inverse mass at the wheels, unit modal masses
-            G = self.track.point_inverse_mass(c.position, self.side_index)
+            G = self.track.point_inverse_mass(c.position, self.side_index, track_filter)
         else:  # rigid track: the wheels alone
             G = np.empty((0, 0, 0))
         H = np.empty((n, n))
@@ -748,7 +774,7 @@ class CoupledSystem:
             _damping_solve(wheel, rail, H, s, wheel_rates, rail_rates, wheel_load, rail_load)
             rv -= (wheel_load.reshape(-1) @ self._TR) / vehicle_mass
             if n_rail:
-                self.track.contact_load(x, sides, *(-rail_load), out=rt)
+                self.track.contact_load(x, sides, *(-rail_load), out=rt, weight=track_filter)
             return r
 
         return solve
@@ -765,8 +791,11 @@ class CoupledSystem:
         return np.array(fields[:n_fields]), np.array(fields[n_fields:])
 
     def _vehicle_mass(self, held):
-        """The vehicle's masses, ``inf`` at the ``held`` DOFs."""
+        """The vehicle's masses, ``inf`` at the ``held`` DOFs, divided by the stiffness filter's
+        ``D`` (the mass the integrator steps, ``M / D``)."""
         mass = self.vehicle.mass
+        if self._filters[0] is not None:
+            mass = mass / self._filters[0]
         if held is not None and len(held):
             mass = mass.copy()
             mass[np.asarray(held)] = np.inf
@@ -774,7 +803,7 @@ class CoupledSystem:
 
     def wheel_inverse_mass(self, held=None):
         """``T M^-1 T^T`` of the wheels' ``(d, theta)`` (8, 6, 8, 6), ``held`` DOFs infinitely
-        heavy; constant, kept for the last ``held``."""
+        heavy, ``D M^-1`` with a stiffness filter; constant, kept for the last ``held``."""
         key = None if held is None else np.asarray(held, dtype=int).tobytes()
         if self._inverse_mass is None or self._inverse_mass_key != key:
             TR = self._TR / np.sqrt(self._vehicle_mass(held))

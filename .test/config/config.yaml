@@ -53,7 +53,7 @@ track:
     n_frequency: 400
 
 dynamics:
-  time_step: 2.5e-5
+  time_step: 6.25e-5
   lead_in: 0.1
   output_step: 2.5e-4
   end_margin: 20.0
@@ -78,19 +78,19 @@ cases:
   harmonic_v500:
     speed_kmh: 500.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 0.1
     excitation: {type: harmonic, wavelength: 1.18, amplitude: 5.0e-5}
   white_noise_v400:
     speed_kmh: 400.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 0.1
     excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296}
 
 sweep:
   speeds_kmh: [400, 500]
-  time_steps: [2.5e-5, 2.5e-5]
+  time_steps: [6.25e-5, 6.25e-5]
   duration: 0.1
   excitation: {type: harmonic, wavelength: 1.18, amplitude: 5.0e-5}
   wheelset_mass: vehicle
@@ -132,7 +132,7 @@ wear:
   iterations: 2
   block: 1
   record_revolutions: 1
-  output_step: 2.5e-5
+  output_step: 6.25e-5        # s between samples of a record (5.2 mm at 300 km/h, 1.2 mm at 70; a multiple of the time step)
   passes: 1
   traction_coefficient: 0.03
   max_order: 20

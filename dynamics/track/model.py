@@ -296,6 +296,7 @@ class Track:
         self._sampling_key = None
         self._sampling = None
         self._sampling_arrays = None
+        self._weighted = None  # the last stiffness filter and its amplitudes (_weighted_amplitudes)
         self.origin = 0.0
 
     # ------------------------------------------------------------------ rail <-> sleepers
@@ -431,6 +432,35 @@ class Track:
             self._max_frequency = float(np.sqrt(lam) / (2.0 * np.pi))
         return self._max_frequency
 
+    def filtered_max_frequency(self, weight):
+        """Highest frequency [Hz] of the track as the integrator steps it with the stiffness filter
+        ``D = weight`` (n_dof,) (:func:`dynamics.integrate.implicit_stiffness_filter`): ``sqrt(lambda) /
+        2 pi`` for the top eigenvalue of ``D M^-1 K``, by Lanczos on the symmetric
+        ``D^1/2 M^-1/2 K M^-1/2 D^1/2`` (rel. 1e-8); with ``D = 1`` it is :attr:`max_frequency`.
+        The explicit scheme's bound ``omega dt <= 2`` applies to it."""
+        scale = np.sqrt(np.asarray(weight, dtype=float) / self.mass)
+        zero = np.zeros(self.n_dof)
+        op = spla.LinearOperator(
+            (self.n_dof, self.n_dof), matvec=lambda y: scale * self.internal_force(scale * np.ravel(y), zero), dtype=float
+        )
+        start = np.random.default_rng(0).standard_normal(self.n_dof)
+        lam = spla.eigsh(op, k=1, which="LA", tol=1e-8, v0=start, return_eigenvectors=False)[0]
+        return float(np.sqrt(lam) / (2.0 * np.pi))
+
+    def rail_weight(self, weight):
+        """The six sampled rows (w_L, w_R, v_L, v_R, phi_L, phi_R; ``n_modes`` each) of a per-DOF
+        ``weight`` (n_dof,) of the track state: the rail modes' share of a stiffness filter."""
+        rows = self._n_rail_rows * self.n_modes
+        return np.asarray(weight, dtype=float)[:rows].reshape(self._n_rail_rows, self.n_modes)[self._sampled_rows]
+
+    def _weighted_amplitudes(self, weight):
+        """The shape amplitudes times ``sqrt(weight)`` and times ``weight`` (6, n_modes) for a
+        per-DOF weight (:meth:`rail_weight`), kept for the last weight array."""
+        if self._weighted is None or self._weighted[0] is not weight:
+            rows = self.rail_weight(weight)
+            self._weighted = (weight, self._amp6 * np.sqrt(rows), self._amp6 * rows)
+        return self._weighted[1:]
+
     def _block_mode(self, group):
         """Top eigenvalue [s-2] of block ``group`` of :func:`~dynamics.track.assembly.sine_basis_blocks`
         and its eigenvector as a state ``x`` [modal, m, rad] (``x^T M x = 1``)."""
@@ -448,18 +478,30 @@ class Track:
             block[:] = (y[nr * size :] / np.sqrt(self.mass[self._sleeper_block].reshape(5, N)[:, 0]))[:, None] * sine
         return lam[-1], x
 
-    def lateral_point_mass(self, head_height):
+    def lateral_point_mass(self, head_height, weight=None):
         """Effective mass [kg] of the rail head, laterally, at a point: ``1 / sum_k`` of the
         squared lateral and roll mode amplitudes there, ``sin^2`` averaged to 1/2.
 
         ``1/m = n a_w^2 / 2 + h^2 n a_phi^2 / 2`` (roll moves the head, ``h`` [m] above the axis,
-        by ``-h phi``). The creep forces act on this mass as a damper ``f22 / V`` of rate
+        by ``-h phi``); with a stiffness filter ``weight`` (n_dof,) each mode's term times its
+        ``D_k``, the head as the integrator steps it (``D M^-1``). The creep forces act on this mass as a damper ``f22 / V`` of rate
         ``f22 / (V m)``: stepped explicitly it bounds the time step to ``dt < V m / f22``, beyond
         a fraction of which the coupled model steps it implicitly (:mod:`dynamics.simulate`,
         ``EXPLICIT_CREEP_FRACTION``; :mod:`dynamics.system`, "Implicit creep damping").
         """
-        n = self.n_modes
-        return 1.0 / (0.5 * n * self._a_w**2 + 0.5 * n * (head_height * self._a_phi) ** 2)
+        if weight is None:
+            n_lateral = n_roll = self.n_modes
+        else:
+            rows = self.rail_weight(weight)
+            n_lateral, n_roll = rows[2].sum(), rows[4].sum()
+        return 1.0 / (0.5 * n_lateral * self._a_w**2 + 0.5 * n_roll * (head_height * self._a_phi) ** 2)
+
+    def vertical_point_inverse_mass(self, weight=None):
+        """Largest inverse mass [kg-1] of the rail axis, vertically, at a point: ``2 n / (m L)``,
+        every mode's ``sin^2`` at 1 (the bound of the contact's stability check), each mode's term
+        times its ``D_k`` with a stiffness filter ``weight`` (n_dof,)."""
+        n = self.n_modes if weight is None else self.rail_weight(weight)[0].sum()
+        return n * self._a_w**2
 
     def residual_vertical_compliance(self):
         """Static vertical point compliance [m N-1] of the rail modes the model leaves out.
@@ -594,7 +636,7 @@ class Track:
         )
         return tuple(out)
 
-    def point_inverse_mass(self, x, side):
+    def point_inverse_mass(self, x, side, weight=None):
         """Inverse mass matrix of the rail axis at points ``x`` [m] on rails ``side``.
 
         ``G[q, p, p']``: the acceleration of field ``q`` (z, y, phi, as :meth:`rail_state_at`) at
@@ -603,7 +645,9 @@ class Track:
         The fields do not couple (one field per row of the rail block) nor do the two rails.
         ``1 / G[1, p, p]`` is the lateral mass at a point that :meth:`lateral_point_mass`
         averages (``h = 0``). The implicit creep damping of the coupled model needs it at the
-        wheels (:mod:`dynamics.system`, "Implicit creep damping").
+        wheels (:mod:`dynamics.system`, "Implicit creep damping"); with a stiffness filter
+        ``weight`` (n_dof,) it is ``A D A^T``, the inverse mass as the integrator steps the rail
+        (``D M^-1``, :func:`dynamics.integrate.implicit_stiffness_filter`).
 
         Returns
         -------
@@ -611,10 +655,11 @@ class Track:
         """
         S, six_rows, rail_rows = self._sampled_shapes(x, side)
         out = np.empty((3, S.shape[0], S.shape[0]))
-        sample_gram(six_rows, rail_rows, self._amp6, S, out)
+        amp = self._amp6 if weight is None else self._weighted_amplitudes(weight)[0]
+        sample_gram(six_rows, rail_rows, amp, S, out)
         return out
 
-    def contact_load(self, x, side, Fz, Fy, Mx, out=None):
+    def contact_load(self, x, side, Fz, Fy, Mx, out=None, weight=None):
         """Generalised force of point loads on the rails (adjoint of :meth:`rail_state_at`).
 
         Parameters
@@ -626,12 +671,13 @@ class Track:
             Vertical (downward), lateral (to the right) force and roll moment on the rail axis.
         out : array (n_dof,), optional
             Added to in place and returned.
+        weight : array (n_dof,), optional
+            Per-DOF factor on the result (a stiffness filter ``D``: with unit modal masses, ``D M^-1 f``).
         """
         S, six_rows, rail_rows = self._sampled_shapes(x, side)
+        amp = self._amp6 if weight is None else self._weighted_amplitudes(weight)[1]
         loads = np.empty((3, S.shape[0]))
         loads[0], loads[1], loads[2] = Fz, Fy, Mx
         f = np.zeros(self.n_dof) if out is None else out
-        load_rails(
-            loads, six_rows, rail_rows, self._amp6, S, f[: self._n_rail_rows * self.n_modes].reshape(-1, self.n_modes)
-        )
+        load_rails(loads, six_rows, rail_rows, amp, S, f[: self._n_rail_rows * self.n_modes].reshape(-1, self.n_modes))
         return f

@@ -38,7 +38,8 @@ def test_solver_is_the_linearised_lateral_creep_damping(inputs):
     # forces with the rates along r (central differences). Rates of the rails and of the wheelsets'
     # lateral motion change the lateral creepage only (no yaw at rest: the longitudinal one stays),
     # so on the rails the lateral creep force is all of it; the wheels' rows also see the spin
-    # moment's share of the lateral creepage (f23 xi_y, explicit): within 2 %.
+    # moment's share of the lateral creepage (f23 xi_y, explicit): within 2 %. With the implicit
+    # diagonal stiffness of the stiff rail modes the solver applies D M^-1 (dynamics.integrate)
     case, settings = case_at(200.0, 2.5e-5)
     built = build("damping", case, settings, **inputs)
     system = built.system
@@ -52,7 +53,9 @@ def test_solver_is_the_linearised_lateral_creep_damping(inputs):
         r[rows] = 1e-5 * rng.standard_normal(rows.stop - rows.start)
     _, solve = system.acceleration_and_damping(0.0, u, v)
     s = 1e-10
-    damped = (r - solve(r.copy(), s)) / s * system.mass  # C r
+    D = system.stiffness_filter
+    assert D is not None and 0 < np.sum(D < 1) < system.track.n_dof  # the rail modes above 6.4 kHz
+    damped = (r - solve(r.copy(), s)) / s * system.mass / D  # C r
 
     def forces(sign):
         f_vehicle, f_track = system.contact_forces(system.contact_state(0.0, u, v + sign * 1e-3 * r))

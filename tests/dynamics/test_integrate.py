@@ -9,6 +9,7 @@ from dynamics.integrate import (
     ZhaiIntegrator,
     amplification_matrix,
     check_time_step,
+    implicit_stiffness_filter,
     integrate,
     spectral_radius,
     stability_limit,
@@ -469,3 +470,119 @@ def test_implicit_damping_of_a_light_mass_on_a_heavy_one():
     # and a free run stays bounded
     r = integrate(acceleration, [1e-3, 0.0], [0.0, 0.0], (0.0, 0.2), dt, implicit_damping=True, save=("u",))
     assert np.abs(r.u).max() <= 1e-3 * (1 + 1e-9)
+
+
+# --------------------------------------------------------------------------------------------
+# Implicit diagonal stiffness (stiffness_filter) and the centred velocity
+# --------------------------------------------------------------------------------------------
+
+
+def test_stiffness_filter_is_newmark_beta_above_the_threshold_only():
+    dt = 1e-4
+    omega = np.array([0.0, 0.5, 1.0, 1.01, 5.0, 100.0]) / dt
+    D = implicit_stiffness_filter(omega**2, dt, beta=0.3, threshold=1.0)
+    Omega = omega * dt
+    expected = np.where(Omega > 1.0, 1.0 / (1.0 + 0.3 * Omega**2), 1.0)
+    np.testing.assert_allclose(D, expected, rtol=1e-15)
+    with pytest.raises(ValueError, match="at least 1/4"):
+        implicit_stiffness_filter(omega**2, dt, beta=0.2)
+    with pytest.raises(ValueError, match="stiffness_rate"):
+        implicit_stiffness_filter([-1.0], dt)
+
+
+@pytest.mark.parametrize("Omega", [1.5, 3.0, 10.0, 1000.0])
+def test_filtered_stiff_oscillator_follows_newmark_and_stays_bounded(Omega):
+    # far above the explicit bound Omega = 2: the recurrence is u_{n+1} - 2 u_n + u_{n-1} =
+    # -Omega^2 (beta u_{n+1} + (1 - 2 beta) u_n + beta u_{n-1}), Newmark's average, from the second
+    # step on; its amplitude is conserved (|lambda| = 1: the cosine of the step angle is
+    # 1 - Omega_eff^2 / 2 with Omega_eff^2 = Omega^2 / (1 + beta Omega^2) < 1 / beta)
+    dt, beta = 1e-3, 0.3
+    omega = Omega / dt
+    D = implicit_stiffness_filter([omega**2], dt, beta=beta)
+    r = integrate(oscillator(omega), [1.0], [0.0], (0.0, 2000 * dt), dt, stiffness_filter=D)
+    u = r.u[:, 0]
+    W2 = Omega**2
+    residual = (1 + beta * W2) * (u[3:] + u[1:-2]) - (2 - (1 - 2 * beta) * W2) * u[2:-1]
+    np.testing.assert_allclose(residual, 0.0, atol=1e-13 * (1 + beta * W2))
+    assert np.abs(u).max() < 2.0
+    if Omega > 2.0:  # beyond the explicit bound the plain scheme grows
+        with pytest.raises(NumericalInstabilityError):
+            integrate(oscillator(omega), [1.0], [0.0], (0.0, 2000 * dt), dt, max_displacement=10.0)
+
+
+def test_filter_keeps_the_static_displacement_and_leaves_slow_dofs_bit_identical():
+    # a stiff DOF (Omega = 20) under a constant force with damping settles at F / k exactly; a
+    # slow DOF (Omega = 0.1) beside it, D = 1, steps as without the filter, to the last bit
+    dt = 1e-3
+    omega = np.array([20.0, 0.1]) / dt
+    F = np.array([3.0, 0.0])
+
+    def acceleration(t, u, v):
+        return F - omega**2 * u - 0.05 * omega * v
+
+    D = implicit_stiffness_filter(omega**2, dt)
+    assert D[1] == 1.0 and D[0] < 0.01
+    filtered = integrate(acceleration, [0.0, 1.0], [0.0, 0.0], (0.0, 4.0), dt, stiffness_filter=D)
+    plain = integrate(lambda t, u, v: acceleration(t, u, v) * np.array([0.0, 1.0]), [0.0, 1.0], [0.0, 0.0], (0.0, 4.0), dt)
+    assert filtered.u[-1, 0] == pytest.approx(F[0] / omega[0] ** 2, rel=1e-9)
+    np.testing.assert_array_equal(filtered.u[:, 1], plain.u[:, 1])
+
+
+def test_filtered_scheme_is_second_order_below_the_threshold_and_consistent_above_it():
+    # a 10 Hz oscillator with the filter forced on (threshold 0): the filter's own error is
+    # O(Omega^2) as the plain scheme's, so the error falls fourfold per halved step
+    errors = []
+    for dt in (4e-3, 2e-3, 1e-3):
+        D = implicit_stiffness_filter([OMEGA**2], dt, threshold=0.0)
+        r = integrate(oscillator(OMEGA), [1.0], [0.0], (0.0, 0.5), dt, stiffness_filter=D)
+        errors.append(np.abs(r.u[:, 0] - np.cos(OMEGA * r.t)).max())
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.1)
+    assert errors[1] / errors[2] == pytest.approx(4.0, rel=0.05)
+
+
+def test_filter_with_implicit_damping_on_a_stiff_light_mass():
+    # the light mass of test_implicit_damping_of_a_light_mass_on_a_heavy_one on a spring of
+    # omega dt = 30, far above the explicit bound, with its dashpot c = 10 m / dt: filtered
+    # stiffness and implicit damping together (the solver applying D M^-1) stay bounded and settle
+    # at the static deflection under a constant force; the solver applying M^-1 instead (D left
+    # out, C seen too large) is not that scheme
+    dt, c = 1e-4, 1e5
+    m = np.array([1.0, 1000.0])
+    k = np.array([(30.0 / dt) ** 2, 1000.0 * (0.01 / dt) ** 2])
+    g = np.array([1.0, -1.0])
+    F = np.array([1e3, 0.0])
+    D = implicit_stiffness_filter(k / m, dt)
+    assert D[0] < 1e-2 and D[1] == 1.0
+
+    def acceleration(t, u, v):
+        def solve(r, s):
+            w = D / m
+            return r - (w * g) * (g @ r) / (1.0 / (s * c) + g @ (w * g))
+
+        return (F - k * u - c * g * (g @ v)) / m, solve
+
+    r = integrate(acceleration, [0.0, 0.0], [0.0, 0.0], (0.0, 1.0), dt, implicit_damping=True, stiffness_filter=D)
+    assert np.all(np.isfinite(r.u))
+    np.testing.assert_allclose(r.u[-1], np.linalg.solve(np.diag(k), F), rtol=1e-6, atol=1e-12)
+
+
+def test_centred_velocity_is_the_displacement_recurrence_s_and_more_accurate_than_the_update_s():
+    # the stored (callback) velocity is (u_{n+1} - u_{n-1}) / (2 dt) of the recurrence. The
+    # recurrence from u_0 = 1, v_0 = 0 is u_n = cos(w t_n) exactly, w = (2 / dt) arcsin(Omega / 2):
+    # against that trajectory's derivative -w sin(w t) the centred velocity errs by Omega^2 / 6
+    # relative, the Adams-Bashforth update's velocity, which lags it by (dt / 2)(a_n - a_{n-1}), by
+    # Omega^2 / 3
+    dt = 2e-3
+    r = integrate(oscillator(OMEGA), [1.0], [0.0], (0.0, 1.0), dt, save=("u", "v"))
+    np.testing.assert_allclose(r.v[1:-1, 0], (r.u[2:, 0] - r.u[:-2, 0]) / (2 * dt), rtol=0, atol=1e-12)
+    w = 2.0 / dt * np.arcsin(OMEGA * dt / 2.0)
+    np.testing.assert_allclose(r.u[:, 0], np.cos(w * r.t), atol=1e-12)
+    solver = ZhaiIntegrator(oscillator(OMEGA), 0.0, [1.0], [0.0], dt)
+    update = []
+    for _ in range(200):
+        solver.step()
+        update.append(solver.v[0])
+    exact = -w * np.sin(w * r.t[1:201])
+    centred_error = np.abs(r.v[1:201, 0] - exact).max() / w
+    assert centred_error == pytest.approx((OMEGA * dt) ** 2 / 6, rel=0.02)
+    assert np.abs(np.array(update) - exact).max() / w == pytest.approx((OMEGA * dt) ** 2 / 3, rel=0.02)

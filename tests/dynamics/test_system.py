@@ -103,13 +103,17 @@ def test_harmonic_irregularity_drives_the_force_at_the_passing_frequency(inputs)
 
 
 def test_time_step_above_the_stability_bound_is_refused(inputs):
-    # the highest track mode (4 modes per bay: 9.3 kHz) bounds the step near 34 us ...
+    # the highest track mode (4 modes per bay: 9.3 kHz) no longer bounds the step near 34 us: the
+    # rail modes above omega dt = 1 take their stiffness implicitly (dynamics.integrate), and the
+    # stepped system's highest frequency, the wheel's Hertz spring over the rail modes as stepped
+    # (2.2 kHz), bounds it near 147 us ...
     case, settings = short_case(300.0, 0.01)
-    with pytest.raises(ValueError, match="time step"):
-        build("unstable", {**case, "time_step": 1.0e-4}, settings, **inputs)
-    # ... while the creep damping on the rail head, f22 / V, no longer does: it is implicit (24.9 us
-    # at 300 km/h explicitly; tests/dynamics/test_creep_damping.py)
-    build("stable", {**case, "time_step": 2.5e-5}, settings, **inputs)
+    with pytest.raises(ValueError, match=r"time step dt = 0.0002 s is above the stability limit.*use dt <= 0.00016"):
+        build("unstable", {**case, "time_step": 2.0e-4}, {**settings, "output_step": 8e-4}, **inputs)
+    # ... nor does the creep damping on the rail head, f22 / V: it is implicit (24.9 us at 300 km/h
+    # explicitly; tests/dynamics/test_creep_damping.py)
+    built = build("stable", {**case, "time_step": 6.25e-5}, settings, **inputs)
+    assert built.omega_max * 6.25e-5 < 1.7 and built.creep_damping == "implicit"
 
 
 def test_leaving_the_contact_table_names_wheelset_time_and_displacement(inputs):

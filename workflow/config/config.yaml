@@ -54,12 +54,15 @@ track:
     n_frequency: 400          # log-spaced
 
 dynamics:
-  # s, default step; a case may set its own. Two bounds (both checked before a run): the highest
-  # track mode (9.3 kHz with 4 modes per bay: 34 us) and the creep damping f22 / V on the light
-  # rail head, which grows as the speed falls (Adams-Bashforth bound 1/gamma: 16.6 us at
-  # 200 km/h, 24.9 us at 300, 33 us at 400); case steps are 0.75-0.8 of the bound and divide
-  # output_step.
-  time_step: 2.5e-5
+  # s, default step; a case may set its own (dividing output_step). Set by accuracy, not stability:
+  # the DOFs with omega dt > 1 (rail modes above 2.5 kHz at 62.5 us) take their own stiffness
+  # implicitly (dynamics.integrate, "Implicit diagonal stiffness"), the lateral creep damping on the
+  # rail head is implicit, and the stepped system's highest frequency (the Hertz spring over the rail
+  # modes as stepped) is checked before a run (omega dt = 1.63 of the bound 2 at 62.5 us). Against
+  # the scheme before at 6.25 us the forces are within 0.5 % (vertical) and 0.8 % (lateral) RMS of
+  # their dynamic part under white noise at 300 km/h, 0.1 % / 0.25 % at 500 km/h harmonic
+  # (tests/dynamics/test_time_step.py); at 83.3 us the lateral one is 1.4 %
+  time_step: 6.25e-5
   lead_in: 0.2                # s integrated from static equilibrium and discarded from the output
   output_step: 2.5e-4         # s between stored samples (4 kHz)
   output_dtype: float64       # precision of the stored samples; float32 halves the output's memory (long runs)
@@ -85,9 +88,10 @@ dynamics:
   wheel_kinematics: fe_tread
   # factor on the elastic modes' frequencies of the floor pair (models elastic_stiff and
   # elastic_stiff_qs, dynamics.simulate.WHEELSET_MODELS): the bending dynamics vanish, their
-  # difference is the numerical floor of DIFF_dyn = EW - EW-qs. 50: omega dt = 0.92 at 117 Hz and
-  # 25 us, inside dynamics.simulate.MODAL_STEP_LIMIT = 1 (x 100 gave omega dt = 1.84, where the stiff
-  # modes coupled to the contact were measured unstable at 400 km/h)
+  # difference is the numerical floor of DIFF_dyn = EW - EW-qs. 50: omega dt = 2.30 at 117 Hz and
+  # 62.5 us, its stiffness implicit (dynamics.integrate), stepped at 1.43, inside
+  # dynamics.simulate.MODAL_STEP_LIMIT = 1.6 (x 100 with an explicit stiffness gave omega dt = 1.84
+  # at 25 us, where the stiff modes coupled to the contact were measured unstable at 400 km/h)
   floor_frequency_factor: 50.0
   # gyroscopic moments of the spinning wheelsets (dynamics.vehicle.Vehicle.gyroscopic_matrix): rigid,
   # the rigid-body I_y V / r0 coupling of roll and yaw (Zhai 2009), for rigid and elastic wheelsets
@@ -123,32 +127,32 @@ cases:
   harmonic_v200:
     speed_kmh: 200.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 1.0
     excitation: {type: harmonic, wavelength: 1.18, amplitude: 5.0e-5}
   harmonic_v300:
     speed_kmh: 300.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 1.0
     excitation: {type: harmonic, wavelength: 1.18, amplitude: 5.0e-5}
   harmonic_v400:
     speed_kmh: 400.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 1.0
     excitation: {type: harmonic, wavelength: 1.18, amplitude: 5.0e-5}
   harmonic_v500:
     speed_kmh: 500.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 1.0
     excitation: {type: harmonic, wavelength: 1.18, amplitude: 5.0e-5}
   # lambda = v / f_bend: 500 km/h passes the harmonic at this model's own FE first bending frequency
   resonance_v500:
     speed_kmh: 500.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 1.0
     excitation: {type: harmonic, wavelength: first_bending, amplitude: 5.0e-5}
   # white-noise roughness 0-500 Hz, identical on both rails, same realisation for rigid and
@@ -158,31 +162,31 @@ cases:
   white_noise_v200:
     speed_kmh: 200.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 0.5
     excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296}
   white_noise_v250:
     speed_kmh: 250.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 0.5
     excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296}
   white_noise_v300:
     speed_kmh: 300.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 0.5
     excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296}
   white_noise_v350:
     speed_kmh: 350.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 0.5
     excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296}
   white_noise_v400:
     speed_kmh: 400.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 0.5
     excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296}
   # independent roughness on the two rails: an asymmetric excitation that drives the lateral
@@ -190,7 +194,7 @@ cases:
   white_noise_independent_v300:
     speed_kmh: 300.0
     wheelset_mass: vehicle
-    time_step: 2.5e-5
+    time_step: 6.25e-5
     duration: 0.5
     excitation: {type: white_noise, level: 1.0e-10, max_frequency: 500.0, seed: 20130296, rails: independent}
 
@@ -200,9 +204,10 @@ cases:
 # resonance_case.
 sweep:
   speeds_kmh: [200, 230, 260, 290, 320, 350, 380, 410, 440, 470, 500]
-  # s, one per speed, dividing output_step: 25 us at every speed, the lateral creep damping stepped
-  # implicitly where the explicit step would be near its bound (dynamics.simulate.EXPLICIT_CREEP_FRACTION)
-  time_steps: [2.5e-5, 2.5e-5, 2.5e-5, 2.5e-5, 2.5e-5, 2.5e-5, 2.5e-5, 2.5e-5, 2.5e-5, 2.5e-5, 2.5e-5]
+  # s, one per speed, dividing output_step: 62.5 us at every speed (dynamics.time_step), the lateral
+  # creep damping stepped implicitly where the explicit step would be near its bound
+  # (dynamics.simulate.EXPLICIT_CREEP_FRACTION)
+  time_steps: [6.25e-5, 6.25e-5, 6.25e-5, 6.25e-5, 6.25e-5, 6.25e-5, 6.25e-5, 6.25e-5, 6.25e-5, 6.25e-5, 6.25e-5]
   duration: 0.5               # s of output per run
   excitation: {type: harmonic, wavelength: 1.18, amplitude: 5.0e-5}
   wheelset_mass: vehicle      # as the study's cases
@@ -329,7 +334,7 @@ wear:
   iterations: 12
   block: 4                    # iterations per rule
   record_revolutions: 6       # whole wheel revolutions of output per record
-  output_step: 2.5e-5         # s between samples of a record (2 mm at 300 km/h; a multiple of the time step)
+  output_step: 6.25e-5        # s between samples of a record (5.2 mm at 300 km/h, 1.2 mm at 70; a multiple of the time step)
   passes: 1                   # records per iteration, each from its own random wheel angles
   # driving torque per wheelset / (axle load x r0): the mean longitudinal creepage of a powered
   # axle at constant speed, without which a tangent track wears only through the fluctuating
