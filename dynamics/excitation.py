@@ -32,9 +32,11 @@ Zhai's vehicle-track coupled dynamics (key ``zhai2007``). Harmonic and white-noi
 the study: Zhong et al. (2013) (key ``zhong2013``).
 """
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import numba
 import numpy as np
 from scipy.interpolate import CubicSpline, PPoly
 
@@ -64,6 +66,26 @@ def _non_negative(name, value):
 # --------------------------------------------------------------------------------------------
 # Harmonic irregularity (closed form)
 # --------------------------------------------------------------------------------------------
+
+
+@numba.njit(cache=True)
+def _harmonic_profile(s, amplitude, wavenumber, lead_in, ramp_length, cosine, out):
+    """``w f`` and its slope ``w' f + w f'`` at the distances ``s`` into ``out`` (2, points), for
+    ``f = a sin(k x)`` (or ``a (1 - cos(k x)) / 2`` when ``cosine``), ``x = s - s0``, and the ramp
+    ``w`` of :class:`HarmonicIrregularity` (a step at ``x = 0`` when ``ramp_length`` is 0)."""
+    for p in range(s.size):
+        x = s[p] - lead_in
+        if cosine:
+            f, df = amplitude * (1.0 - math.cos(wavenumber * x)) / 2.0, amplitude * wavenumber * math.sin(wavenumber * x) / 2.0
+        else:
+            f, df = amplitude * math.sin(wavenumber * x), amplitude * wavenumber * math.cos(wavenumber * x)
+        if ramp_length > 0.0:
+            xi = min(max(x / ramp_length, 0.0), 1.0)
+            w = (1.0 - math.cos(math.pi * xi)) / 2.0
+            dw = math.pi / (2.0 * ramp_length) * math.sin(math.pi * xi) if 0.0 < xi < 1.0 else 0.0
+        else:
+            w, dw = (1.0 if x >= 0.0 else 0.0), 0.0
+        out[0, p], out[1, p] = w * f, dw * f + w * df
 
 
 class HarmonicIrregularity:
@@ -107,20 +129,19 @@ class HarmonicIrregularity:
         self.ramp_length = _non_negative("ramp_length", ramp_length)
 
     def _profile(self, s):
+        """The irregularity and its slope at ``s`` (:func:`_harmonic_profile`)."""
         s = np.asarray(s, dtype=float)
-        k = 2 * np.pi / self.wavelength
-        x = s - self.lead_in
-        if self.shape == "sine":
-            f, df = self.amplitude * np.sin(k * x), self.amplitude * k * np.cos(k * x)
-        else:
-            f, df = self.amplitude * (1 - np.cos(k * x)) / 2, self.amplitude * k * np.sin(k * x) / 2
-        if self.ramp_length > 0:
-            xi = np.clip(x / self.ramp_length, 0.0, 1.0)
-            w = (1 - np.cos(np.pi * xi)) / 2
-            dw = np.where((xi > 0) & (xi < 1), np.pi / (2 * self.ramp_length) * np.sin(np.pi * xi), 0.0)
-        else:
-            w, dw = (x >= 0).astype(float), np.zeros_like(x)
-        return w * f, dw * f + w * df
+        out = np.empty((2,) + s.shape)
+        _harmonic_profile(
+            s.ravel(),
+            self.amplitude,
+            2 * np.pi / self.wavelength,
+            self.lead_in,
+            self.ramp_length,
+            self.shape == "cosine",
+            out.reshape(2, -1),
+        )
+        return out[0], out[1]
 
     def _zero(self, s):
         s = np.asarray(s, dtype=float)
@@ -146,6 +167,32 @@ class HarmonicIrregularity:
 # --------------------------------------------------------------------------------------------
 # Sampled irregularities (random realisations and files), cubic-spline interpolation
 # --------------------------------------------------------------------------------------------
+
+
+@numba.njit(cache=True)
+def _piecewise_at_rails(breaks, coefficients, s, right, out):
+    """``(z, dz_ds, y, dy_ds)`` of each point ``s[p]`` on its rail (``right[p]``) into ``out`` (4,
+    points): the piecewise polynomials of :class:`SampledIrregularity` (``coefficients`` (order,
+    intervals, 8), columns ``z_L, z_R, y_L, y_R`` and their slopes), each point in the interval
+    ``breaks[i] <= s < breaks[i + 1]`` (the last one closed), summed by ascending powers of ``s -
+    breaks[i]`` as ``scipy.interpolate.PPoly`` does, to the same bits. Returns False, with
+    ``out`` incomplete, if a point lies outside ``[breaks[0], breaks[-1]]`` (or is NaN)."""
+    last = breaks.size - 2
+    order = coefficients.shape[0]
+    for p in range(s.size):
+        if not breaks[0] <= s[p] <= breaks[-1]:
+            return False
+        i = min(max(np.searchsorted(breaks, s[p], side="right") - 1, 0), last)
+        d = s[p] - breaks[i]
+        side = 1 if right[p] else 0
+        for q in range(4):
+            column = (4 if q % 2 else 0) + (2 if q >= 2 else 0) + side
+            value, power = 0.0, 1.0
+            for k in range(order):
+                value = value + coefficients[order - k - 1, i, column] * power
+                power *= d
+            out[q, p] = value
+    return True
 
 
 class SampledIrregularity:
@@ -187,6 +234,7 @@ class SampledIrregularity:
         self._spline = PPoly(
             np.concatenate([spline.c, np.pad(d.c, ((1, 0), (0, 0), (0, 0)))], axis=2), spline.x, extrapolate=False
         )
+        self._breaks, self._coefficients = self._spline.x, np.ascontiguousarray(self._spline.c)
 
     def _evaluate(self, s):
         """Values of the four columns and their slopes at ``s``, shape (8,) + s.shape."""
@@ -214,14 +262,15 @@ class SampledIrregularity:
         return self._column("lateral", s, side)
 
     def at_rails(self, s, right):
-        """``(z, dz_ds, y, dy_ds)`` at distances ``s`` [m] on the rails ``right`` (bool, True: right)."""
-        values = self._evaluate(s)
-        right = np.asarray(right, dtype=bool)
-        z = np.where(right, values[1], values[0])
-        y = np.where(right, values[3], values[2])
-        dz = np.where(right, values[5], values[4])
-        dy = np.where(right, values[7], values[6])
-        return z, dz, y, dy
+        """``(z, dz_ds, y, dy_ds)`` at distances ``s`` [m] on the rails ``right`` (bool, True: right),
+        in one compiled pass (:func:`_piecewise_at_rails`)."""
+        s = np.asarray(s, dtype=float)
+        if not (type(right) is np.ndarray and right.dtype == np.bool_ and right.shape == s.shape):
+            right = np.broadcast_to(np.asarray(right, dtype=bool), s.shape)
+        out = np.empty((4,) + s.shape)
+        if not _piecewise_at_rails(self._breaks, self._coefficients, s.ravel(), right.ravel(), out.reshape(4, -1)):
+            self._evaluate(s)  # raises, naming the range
+        return out[0], out[1], out[2], out[3]
 
 
 def _periodic_series(amplitude, harmonic, phase, n_grid):

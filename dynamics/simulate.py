@@ -832,6 +832,7 @@ def _record(system, t, u, v):
     uv = u[system.vehicle_slice]
     s = SIDE_SIGN
     force = c.wheel_force()
+    means = c.resultants(_RECORD_MEANS)
     rec = dict(
         time=t,
         normal_force=c.total("normal_force"),
@@ -845,15 +846,15 @@ def _record(system, t, u, v):
         wheel_yaw=c.wheel_rotation[:, 2],
         irregularity=c.irregularity_vertical,
         wheel_radius_deviation=c.radius_deviation,
-        contact_semi_axis_a=c.resultant("a"),
-        contact_semi_axis_b=c.resultant("b"),
+        contact_semi_axis_a=means[-2],
+        contact_semi_axis_b=means[-1],
         wheel_angle=system.wheel_angle(t, u),
         vehicle=uv.copy(),
         vehicle_lateral=uv[system.wheelset_lateral_dofs],
         yaw_damper_force=system.vehicle.maxwell_forces(v[system.maxwell_slice]),
     )
-    for name in PATCH_RESULTANTS:
-        rec[name] = c.resultant(name)
+    for name, mean in zip(PATCH_RESULTANTS, means):
+        rec[name] = mean
     if system.n_patches > 1:
         carries = c.normal_force > 0.0
         rec["patch_normal_force"] = c.normal_force.copy()
@@ -871,6 +872,8 @@ PATCH_RESULTANTS = (
     "creepage_spin",
 )
 """Per-wheel output quantities that are normal-force-weighted means over the contact patches."""
+
+_RECORD_MEANS = PATCH_RESULTANTS + ("a", "b")  # the patch means of a record, semi-axes last
 
 
 def _dataset(built, records, output_step):

@@ -317,10 +317,22 @@ def _damping_solve(wheel, rail, gram, s, wheel_rates, rail_rates, wheel_load, ra
     """The small solve of Woodbury's identity: ``y = (I / s + Q^T M^-1 Q)^-1 Q^T r`` from the
     wheel and rail rates of ``r`` (6 wheels x 6 ``wheel_rates``, (3, wheels) ``rail_rates``;
     ``gram`` = ``Q^T M^-1 Q`` of :func:`_damping_gram`), and the loads ``Q y`` on the wheels
-    (wheels, 6) and on the rails (3, wheels)."""
+    (wheels, 6) and on the rails (3, wheels). The matrix is symmetric positive definite (a Gram
+    matrix plus ``I / s``): Cholesky's factorisation of its lower triangle, then the two
+    triangular solves."""
     n_wheels, n_patches = wheel.shape[1], wheel.shape[2]
     n = n_wheels * n_patches
-    A = gram + np.eye(n) / s
+    L = np.zeros((n, n))
+    for j in range(n):
+        d = gram[j, j] + 1.0 / s
+        for q in range(j):
+            d -= L[j, q] * L[j, q]
+        L[j, j] = np.sqrt(d)
+        for i in range(j + 1, n):
+            value = gram[i, j]
+            for q in range(j):
+                value -= L[i, q] * L[j, q]
+            L[i, j] = value / L[j, j]
     b = np.zeros(n)
     for k in range(n_wheels):
         for j in range(n_patches):
@@ -330,7 +342,17 @@ def _damping_solve(wheel, rail, gram, s, wheel_rates, rail_rates, wheel_load, ra
             for q in range(rail_rates.shape[0]):
                 value += rail[q, k, j] * rail_rates[q, k]
             b[k * n_patches + j] = value
-    y = np.linalg.solve(A, b)
+    y = np.empty(n)
+    for i in range(n):  # L z = b
+        value = b[i]
+        for q in range(i):
+            value -= L[i, q] * y[q]
+        y[i] = value / L[i, i]
+    for i in range(n - 1, -1, -1):  # L^T y = z
+        value = y[i]
+        for q in range(i + 1, n):
+            value -= L[q, i] * y[q]
+        y[i] = value / L[i, i]
     for k in range(n_wheels):
         for a in range(6):
             value = 0.0
@@ -342,6 +364,29 @@ def _damping_solve(wheel, rail, gram, s, wheel_rates, rail_rates, wheel_load, ra
             for j in range(n_patches):
                 value += rail[q, k, j] * y[k * n_patches + j]
             rail_load[q, k] = value
+
+
+@numba.njit(cache=True)
+def _resultants(values, weight, separation, out):
+    """``out[f, k]``: the patch values ``values[f, k, :]`` of wheel ``k`` averaged with the weights
+    ``weight[k, :]`` (normal forces), or, where they sum to zero, the value of the deepest patch
+    (smallest ``separation``, the first of equals): :meth:`ContactState.resultant` of many fields
+    at once."""
+    n_patches = weight.shape[1]
+    for k in range(weight.shape[0]):
+        total, deepest = 0.0, 0
+        for j in range(n_patches):
+            total += weight[k, j]
+            if separation[k, j] < separation[k, deepest]:
+                deepest = j
+        for f in range(values.shape[0]):
+            if total > 0.0:
+                value = 0.0
+                for j in range(n_patches):
+                    value += weight[k, j] * values[f, k, j]
+                out[f, k] = value / total
+            else:
+                out[f, k] = values[f, k, deepest]
 
 
 @numba.njit(cache=True)
@@ -475,6 +520,17 @@ class ContactState:
             mean = (weight * value).sum(axis=1) / total
         return np.where(total > 0.0, mean, deepest)
 
+    def resultants(self, names):
+        """(len(names), 8): :meth:`resultant` of each patch quantity in ``names``, in one pass."""
+        out = np.empty((len(names), self.normal_force.shape[0]))
+        if self.normal_force.shape[1] == 1:
+            for i, name in enumerate(names):
+                out[i] = getattr(self, name)[:, 0]
+            return out
+        values = np.array([getattr(self, name) for name in names])
+        _resultants(values, self.normal_force, self.separation, out)
+        return out
+
 
 class CoupledSystem:
     """Vehicle on track, coupled through eight wheel/rail contacts.
@@ -565,6 +621,7 @@ class CoupledSystem:
         self.wheelset_lateral_dofs = [vehicle.dof(f"wheelset_{i + 1}.lateral") for i in range(N_WHEELSETS)]
         self.spin_dofs = [vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)]
         self._inverse_mass, self._inverse_mass_key = None, None  # of wheel_inverse_mass
+        self._stepped_mass = None  # the vehicle masses of that inverse mass (_vehicle_mass)
         self.stiffness_filter = None  # the integrator's D (set_stiffness_filter)
         self._filters = None, None  # its vehicle and track parts
         # the last contact state's stacked arrays and their rows, the fields of a state (_contact_arrays)
@@ -761,7 +818,7 @@ class CoupledSystem:
             G = np.empty((0, 0, 0))
         H = np.empty((n, n))
         _damping_gram(wheel, self.wheel_inverse_mass(held), rail, G, H)
-        vehicle_mass = self._vehicle_mass(held)
+        vehicle_mass = self._stepped_mass
         x, sides = c.position, self.side_index
 
         n_rail = 3 if G.size else 0
@@ -769,7 +826,7 @@ class CoupledSystem:
         def solve(r, s):
             rv, rt = r[self.vehicle_slice], r[self.track_slice]
             wheel_rates = (self._TR @ rv).reshape(N_WHEELS, 6)
-            rail_rates = np.array(self.track.rail_state_at(x, sides, rt, rt)[:n_rail]).reshape(n_rail, N_WHEELS)
+            rail_rates = self.track.rail_displacement_at(x, sides, rt) if n_rail else np.empty((0, N_WHEELS))
             wheel_load, rail_load = np.empty((N_WHEELS, 6)), np.empty((n_rail, N_WHEELS))
             _damping_solve(wheel, rail, H, s, wheel_rates, rail_rates, wheel_load, rail_load)
             rv -= (wheel_load.reshape(-1) @ self._TR) / vehicle_mass
@@ -803,10 +860,12 @@ class CoupledSystem:
 
     def wheel_inverse_mass(self, held=None):
         """``T M^-1 T^T`` of the wheels' ``(d, theta)`` (8, 6, 8, 6), ``held`` DOFs infinitely
-        heavy, ``D M^-1`` with a stiffness filter; constant, kept for the last ``held``."""
+        heavy, ``D M^-1`` with a stiffness filter; constant, kept for the last ``held`` with the
+        masses it used (``_stepped_mass``)."""
         key = None if held is None else np.asarray(held, dtype=int).tobytes()
         if self._inverse_mass is None or self._inverse_mass_key != key:
-            TR = self._TR / np.sqrt(self._vehicle_mass(held))
+            self._stepped_mass = self._vehicle_mass(held)
+            TR = self._TR / np.sqrt(self._stepped_mass)
             self._inverse_mass = (TR @ TR.T).reshape(N_WHEELS, 6, N_WHEELS, 6)
             self._inverse_mass_key = key
         return self._inverse_mass
@@ -819,9 +878,7 @@ class CoupledSystem:
         uv, vv = u[self.vehicle_slice], v[self.vehicle_slice]
         a = np.empty(self.n_dof)
         if self.n_first_order:
-            e = v[self.maxwell_slice]
-            f_vehicle = f_vehicle - veh.maxwell_G.T @ veh.maxwell_forces(e)
-            a[self.maxwell_slice] = veh.maxwell_rates(vv, e)
+            veh.maxwell_terms(vv, v[self.maxwell_slice], f_vehicle, a[self.maxwell_slice])
         if self._drive is not None:
             f_vehicle = f_vehicle + self._drive
         a[self.vehicle_slice] = (veh.gravity + f_vehicle - veh.K @ uv - self.damping @ vv) / veh.mass

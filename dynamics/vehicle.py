@@ -39,6 +39,7 @@ stiffness, damping, blow-off).
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from dynamics.wheelset import RigidWheelset
@@ -128,6 +129,25 @@ def damper_velocity(force, damping, blowoff_force, blowoff_damping):
     v0 = blowoff_force / damping
     beyond = np.sign(F) * (v0 + (np.abs(F) - blowoff_force) / blowoff_damping)
     return np.where(np.abs(F) <= blowoff_force, F / damping, beyond)
+
+
+@numba.njit(cache=True)
+def _maxwell_terms(G, series_stiffness, damping, blowoff_force, blowoff_damping, velocity, deflection, load, rate):
+    """The Maxwell elements' generalised force on the bodies, ``-G^T k_s e``, added into ``load``
+    (n_dof,) and their rates ``e_dot = G q_dot - v_d(k_s e)`` into ``rate`` (elements,), in one pass
+    (:meth:`Vehicle.maxwell_rates`, :func:`damper_velocity`)."""
+    for m in range(G.shape[0]):
+        F = series_stiffness[m] * deflection[m]
+        c, F0 = damping[m], blowoff_force[m]
+        if abs(F) <= F0:
+            stroke = F / c
+        else:
+            stroke = np.sign(F) * (F0 / c + (abs(F) - F0) / blowoff_damping[m])
+        value = 0.0
+        for i in range(G.shape[1]):
+            value += G[m, i] * velocity[i]
+            load[i] -= G[m, i] * F
+        rate[m] = value - stroke
 
 
 def maxwell_complex_stiffness(omega, series_stiffness, damping):
@@ -368,6 +388,21 @@ class Vehicle:
         F = self.maxwell_forces(deflection)
         stroke = damper_velocity(F, self.maxwell_damping, self.maxwell_blowoff_force, self.maxwell_blowoff_damping)
         return self.maxwell_G @ velocity - stroke
+
+    def maxwell_terms(self, velocity, deflection, load, rate):
+        """:meth:`maxwell_rates` into ``rate`` and the elements' generalised force on the bodies,
+        ``-G^T k_s e``, *added* into ``load`` (n_dof,), in one compiled pass (:func:`_maxwell_terms`)."""
+        _maxwell_terms(
+            self.maxwell_G,
+            self.maxwell_series_stiffness,
+            self.maxwell_damping,
+            self.maxwell_blowoff_force,
+            self.maxwell_blowoff_damping,
+            velocity,
+            deflection,
+            load,
+            rate,
+        )
 
     def maxwell_time_step_bound(self):
         """Largest stable step [s] of the Maxwell states under the two-step Adams-Bashforth update

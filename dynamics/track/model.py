@@ -636,6 +636,15 @@ class Track:
         )
         return tuple(out)
 
+    def rail_displacement_at(self, x, side, u):
+        """``(z, y, phi)`` of :meth:`rail_state_at` for the state ``u`` alone, one array (3, points)."""
+        S, six_rows, rail_rows = self._sampled_shapes(x, side)
+        rows = self._n_rail_rows * self.n_modes
+        out = np.empty((6, S.shape[0]))
+        U = u[:rows].reshape(-1, self.n_modes)
+        sample_rails(U, U, six_rows, rail_rows, self._amp6, S, out)
+        return out[:3]
+
     def point_inverse_mass(self, x, side, weight=None):
         """Inverse mass matrix of the rail axis at points ``x`` [m] on rails ``side``.
 
