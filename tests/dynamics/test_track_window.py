@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
+from dynamics.integrate import integrate
 from dynamics.simulate import CaseError, build, run
 from dynamics.track import Track, TrackWindow, point_receptance, window_size
 from dynamics.track.window import projection_matrices
@@ -78,6 +79,64 @@ def test_remap_conserves_a_static_deflection(values, branches):
     np.testing.assert_array_equal(states[0], states[1])
     window.reset()
     assert track.origin == 0.0 and window.shifts == 0
+
+
+@pytest.mark.parametrize("branches", ["both", "lower"])
+def test_undamped_window_conserves_energy_through_its_shifts(values, branches):
+    # The undamped track (no pad or ballast dampers), a moving wave packet around mid-window: the
+    # static deflection under the car's eight wheel loads and a velocity of the same shape (300 u,
+    # the energy about half kinetic). The energy 1/2 (v M v + u K u) on the window moved on by one
+    # shift equals the one before to 8.6e-7 (measured, both Timoshenko variants: the algebraic tail
+    # of the modal rail cut at the dropped rear bays). Free vibration by Zhai's method (5 us, the
+    # top mode at omega dt = 0.29), the window shifted three times in 6 ms: its energy follows that
+    # of the same run on the fixed window to 1.0e-5 (two branches; 1.8e-6 lower branch), within the
+    # scheme's own oscillation of the energy (2.4e-5), so the shifts neither add nor remove energy
+    # beyond the cut tails
+    from tests.dynamics.test_track import undamped
+
+    N = 119
+    track = Track(undamped(values), N, 4 * (N + 1), timoshenko_branches=branches)
+    x_wheels, sides = np.repeat([25.0, 27.5, 42.5, 45.0], 2), np.tile([0, 1], 4)
+    u0 = track.static_deflection(x_wheels, sides, np.full(8, 70e3), np.full(8, 5e3), np.full(8, 100.0))
+    v0 = 300.0 * u0
+    zero = np.zeros(track.n_dof)
+
+    def energy(u, v):
+        return 0.5 * v @ (track.mass * v) + 0.5 * u @ track.internal_force(u, zero)
+
+    window = TrackWindow(track, 5, 20.0)
+    initial = energy(u0, v0)
+    states = (u0.copy(), v0.copy())
+    assert window.follow(20.0 + window.shift + 0.01, states)
+    assert abs(energy(*states) / initial - 1) < 2e-6
+
+    def acceleration(t, u, v):
+        return -track.internal_force(u, zero) / track.mass
+
+    def remap(t, u, v, a, a_prev):
+        return window.follow(20.0 + window.shift - 0.01 + 1500.0 * t, (u, v, a, a_prev))
+
+    energies = {}
+    for moving in (False, True):
+        window.reset()
+        record = []
+        integrate(
+            acceleration,
+            u0,
+            v0,
+            (0.0, 0.006),
+            5e-6,
+            save=(),
+            stride=20,
+            callback=lambda t, u, v, a: record.append(energy(u, v)),
+            remap=remap if moving else None,
+        )
+        energies[moving] = np.array(record)
+    assert window.shifts == 3
+    oscillation = np.abs(energies[False] / initial - 1).max()
+    assert 1e-5 < oscillation < 5e-5  # the scheme's own, O((omega dt)^2)
+    assert np.abs(energies[True] / energies[False] - 1).max() < 0.8 * oscillation
+    window.reset()
 
 
 def test_receptance_of_the_window_at_the_wheels_is_that_of_the_long_track(values):
