@@ -93,6 +93,7 @@ import numba
 import numpy as np
 
 from dynamics.contact.model import _FIELDS, she_creep_force
+from dynamics.track.kernels import sample_gram
 from dynamics.vehicle import N_WHEELSETS
 
 SIDE_SIGN = np.tile([1.0, -1.0], N_WHEELSETS)  # wheels: ws1 L, ws1 R, ...
@@ -390,6 +391,65 @@ def _resultants(values, weight, separation, out):
 
 
 @numba.njit(cache=True)
+def _creep_damping_correction(
+    side,
+    yaw,
+    contact,
+    lever_y,
+    arm,
+    creepage,
+    speed,
+    head_height,
+    inverse_mass,
+    TR,
+    stepped_mass,
+    sampling,
+    s,
+    rv,
+    rail_block,
+):
+    """``r <- (I + s M^-1 C)^-1 r`` in place for the lateral creep damping ``C = Q Q^T`` of the
+    patches (Woodbury; :meth:`CoupledSystem.acceleration_and_damping`): the factors of
+    :func:`_creep_damping`, the Gram matrix of :func:`_damping_gram` (the rail's part from the
+    ``sampling`` of :meth:`Track.point_sampling`, none when it is empty: a rigid track), the rates
+    ``Q^T r`` of the vehicle part ``rv`` (``TR rv``) and of the rail block ``rail_block`` (rows,
+    n_modes) of the track part, :func:`_damping_solve`, and the loads back: ``rv -= TR^T y_w /
+    m`` with the masses the integrator steps (``stepped_mass``), ``rail_block -= `` the loads on
+    the rails. One compiled pass."""
+    n_wheels, n_patches = side.size, contact.shape[2]
+    wheel, rail = np.empty((6, n_wheels, n_patches)), np.empty((3, n_wheels, n_patches))
+    _creep_damping(side, yaw, contact, lever_y, arm, creepage, speed, head_height, wheel, rail)
+    S, six_rows, rail_rows, amp, amp_gram, amp_load = sampling
+    n_rail = 3 if S.shape[0] else 0
+    G = np.empty((n_rail, n_wheels, n_wheels))
+    if n_rail:
+        sample_gram(six_rows, rail_rows, amp_gram, S, G)
+    n = n_wheels * n_patches
+    H = np.empty((n, n))
+    _damping_gram(wheel, inverse_mass, rail, G, H)
+    wheel_rates = np.dot(TR, rv).reshape(n_wheels, 6)
+    rail_rates = np.zeros((n_rail, n_wheels))
+    for p in range(S.shape[0] if n_rail else 0):
+        for q in range(3):
+            r, rr = six_rows[q, p], rail_rows[q, p]
+            value = 0.0
+            for k in range(S.shape[1]):
+                value += amp[r, k] * S[p, k] * rail_block[rr, k]
+            rail_rates[q, p] = value
+    wheel_load, rail_load = np.empty((n_wheels, 6)), np.empty((n_rail, n_wheels))
+    _damping_solve(wheel, rail, H, s, wheel_rates, rail_rates, wheel_load, rail_load)
+    back = np.dot(wheel_load.reshape(-1), TR)
+    for i in range(rv.size):
+        rv[i] -= back[i] / stepped_mass[i]
+    if n_rail:
+        for p in range(S.shape[0]):
+            for q in range(3):
+                r, rr, load = six_rows[q, p], rail_rows[q, p], rail_load[q, p]
+                for k in range(S.shape[1]):
+                    rail_block[rr, k] -= load * amp_load[r, k] * S[p, k]
+
+
+@numba.njit(cache=True)
 def _track_acceleration(f_contact, f_internal, mass, out):
     """``out = (f_contact - f_internal) / mass``: the track's accelerations, in one pass."""
     for i in range(out.size):
@@ -622,6 +682,9 @@ class CoupledSystem:
         self.spin_dofs = [vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)]
         self._inverse_mass, self._inverse_mass_key = None, None  # of wheel_inverse_mass
         self._stepped_mass = None  # the vehicle masses of that inverse mass (_vehicle_mass)
+        # the empty sampling of a rigid track for _creep_damping_correction
+        empty, rows = np.empty((0, 0)), np.empty((3, 0), dtype=np.int64)
+        self._no_sampling = (empty, rows, rows, empty, empty, empty)
         self.stiffness_filter = None  # the integrator's D (set_stiffness_filter)
         self._filters = None, None  # its vehicle and track parts
         # the last contact state's stacked arrays and their rows, the fields of a state (_contact_arrays)
@@ -804,34 +867,37 @@ class CoupledSystem:
         return a, self._creep_damping_solver(c, held)
 
     def _creep_damping_solver(self, c, held):
-        P, n = self.n_patches, N_WHEELS * self.n_patches
-        wheel, rail = np.empty((6, N_WHEELS, P)), np.empty((3, N_WHEELS, P))
+        """``solve(r, s)`` of :meth:`acceleration_and_damping`: one call of the compiled
+        :func:`_creep_damping_correction` with the arrays of ``c``."""
         contact, creepage = self._contact_arrays(c)
         yaw = c.wheel_rotation[:, 2]
-        _creep_damping(
-            SIDE_SIGN, yaw, contact, c.lever_y, c.arm, creepage, self.speed, self.geometry.head_height, wheel, rail
-        )
-        track_filter = self._filters[1]
+        inverse_mass = self.wheel_inverse_mass(held)
         if self.track.n_dof:  # the rail's inverse mass at the wheels, unit modal masses
-            G = self.track.point_inverse_mass(c.position, self.side_index, track_filter)
+            sampling = self.track.point_sampling(c.position, self.side_index, self._filters[1])
+            rows = self.track.slices["sleeper_vertical"].start  # the rail block's entries
         else:  # rigid track: the wheels alone
-            G = np.empty((0, 0, 0))
-        H = np.empty((n, n))
-        _damping_gram(wheel, self.wheel_inverse_mass(held), rail, G, H)
-        vehicle_mass = self._stepped_mass
-        x, sides = c.position, self.side_index
-
-        n_rail = 3 if G.size else 0
+            sampling, rows = self._no_sampling, 0
 
         def solve(r, s):
-            rv, rt = r[self.vehicle_slice], r[self.track_slice]
-            wheel_rates = (self._TR @ rv).reshape(N_WHEELS, 6)
-            rail_rates = self.track.rail_displacement_at(x, sides, rt) if n_rail else np.empty((0, N_WHEELS))
-            wheel_load, rail_load = np.empty((N_WHEELS, 6)), np.empty((n_rail, N_WHEELS))
-            _damping_solve(wheel, rail, H, s, wheel_rates, rail_rates, wheel_load, rail_load)
-            rv -= (wheel_load.reshape(-1) @ self._TR) / vehicle_mass
-            if n_rail:
-                self.track.contact_load(x, sides, *(-rail_load), out=rt, weight=track_filter)
+            rt = r[self.track_slice]
+            rail_block = rt[:rows].reshape(-1, self.track.n_modes) if rows else self._no_sampling[0]
+            _creep_damping_correction(
+                SIDE_SIGN,
+                yaw,
+                contact,
+                c.lever_y,
+                c.arm,
+                creepage,
+                self.speed,
+                self.geometry.head_height,
+                inverse_mass,
+                self._TR,
+                self._stepped_mass,
+                sampling,
+                s,
+                r[self.vehicle_slice],
+                rail_block,
+            )
             return r
 
         return solve

@@ -76,11 +76,13 @@ Interface (used by the coupled system)
 * ``static_deflection(x, side, Fz, Fy=0, Mx=0)`` -> ``u`` with ``K u = f``, by
   ``static_solver()`` (matrix-free conjugate gradients);
 * ``origin`` [m]: the position of the section's left end in the positions ``x`` that
-  ``rail_state_at``, ``point_inverse_mass`` and ``contact_load`` take (0; a moving section,
+  ``rail_state_at``, ``point_sampling`` and ``contact_load`` take (0; a moving section,
   :class:`~dynamics.track.window.TrackWindow`, moves it);
 * ``rail_state_at(x, side, u, v)`` -> ``(z, y, phi, z_dot, y_dot, phi_dot)`` of the rail axis;
-* ``point_inverse_mass(x, side)`` -> ``(3, points, points)``: the Gram matrix ``A A^T`` of the
-  sampling ``A`` of ``rail_state_at`` (the rail modes' inverse mass at the points);
+* ``point_inverse_mass(x, side, weight=None)`` -> ``(3, points, points)``: the Gram matrix
+  ``A A^T`` of the sampling ``A`` of ``rail_state_at`` (the rail modes' inverse mass at the
+  points; ``A D A^T`` with a stiffness filter ``D``), and ``point_sampling(x, side, weight=None)``
+  the arrays of that sampling for compiled callers;
 * ``contact_load(x, side, Fz, Fy, Mx, out=None)`` -> generalised force (adjoint of
   ``rail_state_at``: ``Fz z + Fy y + Mx phi = f . u``); both keep the sine shapes of the last
   ``(x, side)`` (compared by value), so a time step that calls them at the same points
@@ -636,14 +638,19 @@ class Track:
         )
         return tuple(out)
 
-    def rail_displacement_at(self, x, side, u):
-        """``(z, y, phi)`` of :meth:`rail_state_at` for the state ``u`` alone, one array (3, points)."""
+    def point_sampling(self, x, side, weight=None):
+        """The arrays of the sampling at points ``x`` on rails ``side`` for a compiled caller:
+        ``(S, six_rows, rail_rows, amp, amp_gram, amp_load)``, the sines (points, n_modes), the
+        rows of each point's fields (:meth:`_sampled_shapes`) and the shape amplitudes (6, n_modes)
+        plain, times ``sqrt(D)`` and times ``D`` for a stiffness filter ``weight`` (the plain ones
+        without): :func:`~dynamics.track.kernels.sample_rails` with ``amp``,
+        :func:`~dynamics.track.kernels.sample_gram` with ``amp_gram`` give :meth:`rail_state_at`
+        and :meth:`point_inverse_mass`, :func:`~dynamics.track.kernels.load_rails` with
+        ``amp_load`` the loads' ``D M^-1 f``."""
         S, six_rows, rail_rows = self._sampled_shapes(x, side)
-        rows = self._n_rail_rows * self.n_modes
-        out = np.empty((6, S.shape[0]))
-        U = u[:rows].reshape(-1, self.n_modes)
-        sample_rails(U, U, six_rows, rail_rows, self._amp6, S, out)
-        return out[:3]
+        if weight is None:
+            return S, six_rows, rail_rows, self._amp6, self._amp6, self._amp6
+        return (S, six_rows, rail_rows, self._amp6, *self._weighted_amplitudes(weight))
 
     def point_inverse_mass(self, x, side, weight=None):
         """Inverse mass matrix of the rail axis at points ``x`` [m] on rails ``side``.
@@ -668,7 +675,7 @@ class Track:
         sample_gram(six_rows, rail_rows, amp, S, out)
         return out
 
-    def contact_load(self, x, side, Fz, Fy, Mx, out=None, weight=None):
+    def contact_load(self, x, side, Fz, Fy, Mx, out=None):
         """Generalised force of point loads on the rails (adjoint of :meth:`rail_state_at`).
 
         Parameters
@@ -680,13 +687,12 @@ class Track:
             Vertical (downward), lateral (to the right) force and roll moment on the rail axis.
         out : array (n_dof,), optional
             Added to in place and returned.
-        weight : array (n_dof,), optional
-            Per-DOF factor on the result (a stiffness filter ``D``: with unit modal masses, ``D M^-1 f``).
         """
         S, six_rows, rail_rows = self._sampled_shapes(x, side)
-        amp = self._amp6 if weight is None else self._weighted_amplitudes(weight)[1]
         loads = np.empty((3, S.shape[0]))
         loads[0], loads[1], loads[2] = Fz, Fy, Mx
         f = np.zeros(self.n_dof) if out is None else out
-        load_rails(loads, six_rows, rail_rows, amp, S, f[: self._n_rail_rows * self.n_modes].reshape(-1, self.n_modes))
+        load_rails(
+            loads, six_rows, rail_rows, self._amp6, S, f[: self._n_rail_rows * self.n_modes].reshape(-1, self.n_modes)
+        )
         return f
