@@ -76,7 +76,8 @@ def _harmonic_profile(s, amplitude, wavenumber, lead_in, ramp_length, cosine, ou
     for p in range(s.size):
         x = s[p] - lead_in
         if cosine:
-            f, df = amplitude * (1.0 - math.cos(wavenumber * x)) / 2.0, amplitude * wavenumber * math.sin(wavenumber * x) / 2.0
+            f = amplitude * (1.0 - math.cos(wavenumber * x)) / 2.0
+            df = amplitude * wavenumber * math.sin(wavenumber * x) / 2.0
         else:
             f, df = amplitude * math.sin(wavenumber * x), amplitude * wavenumber * math.cos(wavenumber * x)
         if ramp_length > 0.0:

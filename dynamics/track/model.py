@@ -443,7 +443,9 @@ class Track:
         scale = np.sqrt(np.asarray(weight, dtype=float) / self.mass)
         zero = np.zeros(self.n_dof)
         op = spla.LinearOperator(
-            (self.n_dof, self.n_dof), matvec=lambda y: scale * self.internal_force(scale * np.ravel(y), zero), dtype=float
+            (self.n_dof, self.n_dof),
+            matvec=lambda y: scale * self.internal_force(scale * np.ravel(y), zero),
+            dtype=float,
         )
         start = np.random.default_rng(0).standard_normal(self.n_dof)
         lam = spla.eigsh(op, k=1, which="LA", tol=1e-8, v0=start, return_eigenvectors=False)[0]
@@ -486,10 +488,11 @@ class Track:
 
         ``1/m = n a_w^2 / 2 + h^2 n a_phi^2 / 2`` (roll moves the head, ``h`` [m] above the axis,
         by ``-h phi``); with a stiffness filter ``weight`` (n_dof,) each mode's term times its
-        ``D_k``, the head as the integrator steps it (``D M^-1``). The creep forces act on this mass as a damper ``f22 / V`` of rate
-        ``f22 / (V m)``: stepped explicitly it bounds the time step to ``dt < V m / f22``, beyond
-        a fraction of which the coupled model steps it implicitly (:mod:`dynamics.simulate`,
-        ``EXPLICIT_CREEP_FRACTION``; :mod:`dynamics.system`, "Implicit creep damping").
+        ``D_k``, the head as the integrator steps it (``D M^-1``). The creep forces act on this
+        mass as a damper ``f22 / V`` of rate ``f22 / (V m)``: stepped explicitly it bounds the
+        time step to ``dt < V m / f22``, beyond a fraction of which the coupled model steps it
+        implicitly (:mod:`dynamics.simulate`, ``EXPLICIT_CREEP_FRACTION``; :mod:`dynamics.system`,
+        "Implicit creep damping").
         """
         if weight is None:
             n_lateral = n_roll = self.n_modes

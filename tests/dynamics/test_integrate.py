@@ -523,7 +523,8 @@ def test_filter_keeps_the_static_displacement_and_leaves_slow_dofs_bit_identical
     D = implicit_stiffness_filter(omega**2, dt)
     assert D[1] == 1.0 and D[0] < 0.01
     filtered = integrate(acceleration, [0.0, 1.0], [0.0, 0.0], (0.0, 4.0), dt, stiffness_filter=D)
-    plain = integrate(lambda t, u, v: acceleration(t, u, v) * np.array([0.0, 1.0]), [0.0, 1.0], [0.0, 0.0], (0.0, 4.0), dt)
+    slow_only = np.array([0.0, 1.0])
+    plain = integrate(lambda t, u, v: acceleration(t, u, v) * slow_only, [0.0, 1.0], [0.0, 0.0], (0.0, 4.0), dt)
     assert filtered.u[-1, 0] == pytest.approx(F[0] / omega[0] ** 2, rel=1e-9)
     np.testing.assert_array_equal(filtered.u[:, 1], plain.u[:, 1])
 

@@ -120,6 +120,10 @@ def test_undamped_window_conserves_energy_through_its_shifts(values, branches):
     for moving in (False, True):
         window.reset()
         record = []
+
+        def store(t, u, v, a, record=record):
+            record.append(energy(u, v))
+
         integrate(
             acceleration,
             u0,
@@ -128,7 +132,7 @@ def test_undamped_window_conserves_energy_through_its_shifts(values, branches):
             5e-6,
             save=(),
             stride=20,
-            callback=lambda t, u, v, a: record.append(energy(u, v)),
+            callback=store,
             remap=remap if moving else None,
         )
         energies[moving] = np.array(record)
