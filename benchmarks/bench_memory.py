@@ -27,8 +27,10 @@ time and peak resident set.
 
 Measured (2 shared cores, load 2-4): the 1 s, 500 km/h build 271 MiB RSS on the 230 m section
 and 269 MiB on the 65 m window (the imports alone 187 MiB); 60 s at 200 km/h on the window
-(1114 shifts), float32 records: 511 MiB peak at the 4 kHz output (202 MiB of dataset), 383 MiB
-at 2 kHz (``dynamics.output_step`` 5e-4 s), 14-17 wall s per simulated s under that load.
+(1114 shifts), float32 records, 25 us step: 511 MiB peak at the 4 kHz output (202 MiB of
+dataset), 383 MiB at 2 kHz (``dynamics.output_step`` 5e-4 s), 14-17 wall s per simulated s under
+that load; at 62.5 us with the out-of-roundness and contact-ellipse records: 536 MiB at 4 kHz (228
+MiB of dataset, 2.0 KiB traced per sample at the peak), 4.0 wall s per simulated s.
 
 Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_memory.py [--durations 1 2 4] [--limit-gib 4]
 [--run harmonic_v200 60 65 float32]``
