@@ -9,6 +9,7 @@ import pytest
 import yaml
 
 from dynamics.simulate import build, run
+from tests.dynamics.test_track_window import line_amplitude
 from tests.shipped import build_inputs
 
 REPOSITORY = Path(__file__).resolve().parents[2]
@@ -41,14 +42,6 @@ def _relative_error(reference, result, name):
     return np.sqrt(np.mean((a - b) ** 2, axis=0)) / dynamic
 
 
-def _line(t, x, frequency):
-    """Amplitude of the component of ``x`` (time, ...) at ``frequency`` [Hz], least squares with a mean."""
-    w = 2 * np.pi * frequency * t
-    basis = np.column_stack([np.cos(w), np.sin(w), np.ones_like(w)])
-    c = np.linalg.lstsq(basis, x.reshape(len(t), -1), rcond=None)[0]
-    return np.hypot(c[0], c[1])
-
-
 @pytest.mark.slow
 def test_production_step_keeps_forces_diff_and_the_sleeper_line_of_a_quarter_of_the_old_step(inputs):
     # 500 km/h harmonic, RW and EW, 0.3 s: forces within 1 % RMS of their dynamic part, DIFF = EW -
@@ -73,11 +66,13 @@ def test_production_step_keeps_forces_diff_and_the_sleeper_line_of_a_quarter_of_
     def diff(which):
         return runs["elastic", which]["vertical_force"].values - runs["rigid", which]["vertical_force"].values
 
-    np.testing.assert_allclose(_line(t, diff("step"), passing), _line(t, diff("reference"), passing), rtol=0.02)
+    np.testing.assert_allclose(
+        line_amplitude(t, diff("step"), passing), line_amplitude(t, diff("reference"), passing), rtol=0.02
+    )
     for model in ("rigid", "elastic"):
         np.testing.assert_allclose(
-            _line(t, runs[model, "step"]["vertical_force"].values, sleeper),
-            _line(t, runs[model, "reference"]["vertical_force"].values, sleeper),
+            line_amplitude(t, runs[model, "step"]["vertical_force"].values, sleeper),
+            line_amplitude(t, runs[model, "reference"]["vertical_force"].values, sleeper),
             rtol=0.02,
         )
 

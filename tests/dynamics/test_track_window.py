@@ -220,7 +220,7 @@ def test_float32_records_keep_the_time_in_float64():
         _Records(3, "float16")
 
 
-def _line(t, x, frequency):
+def line_amplitude(t, x, frequency):
     """Amplitude of the component of ``x`` (time, ...) at ``frequency`` [Hz], least squares with a mean."""
     w = 2 * np.pi * frequency * t
     basis = np.column_stack([np.cos(w), np.sin(w), np.ones_like(w)])
@@ -255,11 +255,13 @@ def test_window_keeps_diff_the_sleeper_passing_line_and_the_slow_lateral_forces(
     def diff(r):
         return r["elastic"]["vertical_force"].values - r["rigid"]["vertical_force"].values
 
-    np.testing.assert_allclose(_line(t, diff(window), passing), _line(t, diff(full), passing), rtol=0.02)
+    np.testing.assert_allclose(
+        line_amplitude(t, diff(window), passing), line_amplitude(t, diff(full), passing), rtol=0.02
+    )
     for model in ("rigid", "elastic"):
         np.testing.assert_allclose(
-            _line(t, window[model]["vertical_force"].values, sleeper),
-            _line(t, full[model]["vertical_force"].values, sleeper),
+            line_amplitude(t, window[model]["vertical_force"].values, sleeper),
+            line_amplitude(t, full[model]["vertical_force"].values, sleeper),
             rtol=0.02,
         )
     case = dict(CONFIG["cases"]["white_noise_v200"], duration=0.3)
