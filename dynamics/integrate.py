@@ -70,6 +70,17 @@ us, keep the plain scheme and its ``Omega^2 / 24`` frequency error) and 0 elsewh
 ``a~_n = a~_{n-1} + (I + (dt/2) D M^-1 C)^-1 (D a_n - a~_{n-1})``, so the caller's solver must
 apply ``D M^-1`` in place of ``M^-1``.
 
+Numerical damping of the filtered DOFs (``filter_damping``). Their numerical frequencies are
+compressed below ``1 / sqrt(beta)`` per step (2-5 kHz at 62.5 us), where without damping they
+ring: a kick (a moving track section's shift) leaves them ringing near a quarter of the step
+rate, and an output sampled every fourth step aliases that into the lowest frequencies (measured
+at 62.5 us, 500 km/h: 0.8 N RMS of vertical force at 10-40 Hz against 0.09 N on the fixed
+section). A stiffness-proportional damping of those DOFs alone, ``c_i = epsilon dt K_ii``
+(:func:`filtered_damping_rate`, ``epsilon = 0.05``), removes it (0.09 N): its damping ratio as
+stepped is ``epsilon Omega / (2 sqrt(1 + beta Omega^2)) <= epsilon / (2 sqrt(beta)) = 0.046``
+and its explicit rate ``epsilon Omega^2 D < epsilon / beta = 0.17`` stays inside the
+Adams-Bashforth bound 1. It vanishes with ``dt`` and touches no DOF below the threshold.
+
 Centred velocity. The velocity of the update is the two-step Adams-Bashforth integral of the
 acceleration, which lags the displacement recurrence's own, centred, velocity ``(u_{n+1} -
 u_{n-1}) / (2 dt) = v_n + (dt / 2)(a~_n - a~_{n-1})`` (from the two updates) by about ``dt^2 /
@@ -327,6 +338,17 @@ IMPLICIT_THRESHOLD = 1.0
 """``omega dt`` [1] above which a DOF's diagonal stiffness is taken implicitly (module docstring)."""
 
 
+FILTER_DAMPING = 0.05
+"""``epsilon`` [1] of the filtered DOFs' numerical damping ``c_i = epsilon dt K_ii`` (module docstring)."""
+
+
+def filtered_damping_rate(stiffness_rate, dt, stiffness_filter, epsilon=FILTER_DAMPING):
+    """``c_i / M_ii = epsilon dt omega_i^2`` [s-1] on the DOFs the ``stiffness_filter`` filters
+    (``D_i < 1``), 0 elsewhere: the numerical damping of the module docstring."""
+    rate = np.asarray(stiffness_rate, dtype=float)
+    return np.where(np.asarray(stiffness_filter) < 1.0, epsilon * dt * rate, 0.0)
+
+
 def implicit_stiffness_filter(stiffness_rate, dt, beta=IMPLICIT_BETA, threshold=IMPLICIT_THRESHOLD):
     """Per-DOF factor ``D = 1 / (1 + beta_i omega_i^2 dt^2)`` of the implicit diagonal stiffness.
 
@@ -398,6 +420,9 @@ class ZhaiIntegrator:
         Whether ``acceleration`` also returns the solver of its damping (see above).
     stiffness_filter : array_like (n,), optional
         ``D`` of :func:`implicit_stiffness_filter` for this ``dt``; None: the plain scheme.
+    filter_damping : array_like (n,), optional
+        ``c_i / M_ii`` [s-1] of :func:`filtered_damping_rate`, taken with the filter: ``a~ = D (a -
+        (c / M) v)``; needs ``stiffness_filter``.
 
     Attributes
     ----------
@@ -420,6 +445,7 @@ class ZhaiIntegrator:
         first_order=0,
         implicit_damping=False,
         stiffness_filter=None,
+        filter_damping=None,
     ):
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"time step dt must be a positive number [s], got {dt}")
@@ -447,6 +473,14 @@ class ZhaiIntegrator:
             if D.shape != self.u.shape or not np.all((D > 0) & (D <= 1)):
                 raise ValueError(f"stiffness_filter must hold {self.u.size} factors in (0, 1], got shape {D.shape}")
             self.stiffness_filter = D
+        self._damping_gain = None  # D c / M of the filtered DOFs' numerical damping
+        if filter_damping is not None:
+            rate = np.array(filter_damping, dtype=float).ravel()
+            if self.stiffness_filter is None or rate.shape != self.u.shape or not np.all(rate >= 0):
+                raise ValueError(
+                    f"filter_damping must hold {self.u.size} non-negative rates [s-1] and come with a stiffness_filter"
+                )
+            self._damping_gain = self.stiffness_filter * rate
         self.a = self._evaluate(self.t, np.empty_like(self.u), None)
         self.a_prev = self.a.copy()
 
@@ -462,6 +496,8 @@ class ZhaiIntegrator:
             np.copyto(out, a)
         else:
             np.multiply(a, self.stiffness_filter, out=out)
+            if self._damping_gain is not None:
+                out -= self._damping_gain * self.v
         if not self.implicit_damping or previous is None:
             return out
         np.subtract(out, previous, out=out)
@@ -587,6 +623,7 @@ def integrate(
     implicit_damping=False,
     remap=None,
     stiffness_filter=None,
+    filter_damping=None,
 ):
     """Integrate ``u'' = acceleration(t, u, u')`` over ``t_span`` with Zhai's method.
 
@@ -641,6 +678,8 @@ def integrate(
     stiffness_filter : array_like (n,), optional
         ``D`` of :func:`implicit_stiffness_filter`: the implicit diagonal stiffness (module
         docstring); ``omega_max`` is then that of the filtered system.
+    filter_damping : array_like (n,), optional
+        The filtered DOFs' numerical damping rates (:func:`filtered_damping_rate`).
 
     Returns
     -------
@@ -674,7 +713,9 @@ def integrate(
         raise ValueError(f"max_displacement must be positive, got {max_displacement}")
     if omega_max is not None:
         check_time_step(dt, omega_max, psi, phi)
-    solver = ZhaiIntegrator(acceleration, t0, u0, v0, dt, psi, phi, first_order, implicit_damping, stiffness_filter)
+    solver = ZhaiIntegrator(
+        acceleration, t0, u0, v0, dt, psi, phi, first_order, implicit_damping, stiffness_filter, filter_damping
+    )
     if dof_names is not None and len(dof_names) != solver.u.size:
         raise ValueError(f"dof_names has {len(dof_names)} names for {solver.u.size} degrees of freedom")
 

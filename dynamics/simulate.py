@@ -27,7 +27,13 @@ from dynamics.contact.model import centred_contact, contact_tangent_stiffness
 from dynamics.contact.multipoint import MultiPointContact
 from dynamics.excitation import SampledIrregularity, excitation_from_config
 from dynamics.gyroscopic import gyroscopic_coefficients
-from dynamics.integrate import CHECK_EVERY, check_time_step, implicit_stiffness_filter, integrate
+from dynamics.integrate import (
+    CHECK_EVERY,
+    check_time_step,
+    filtered_damping_rate,
+    implicit_stiffness_filter,
+    integrate,
+)
 from dynamics.stability import (
     GROWTH_FACTOR,
     GROWTH_RATE_LIMIT,
@@ -100,6 +106,8 @@ class BuiltCase:
     stiffness_filter: np.ndarray | None = None
     """``D`` (n_dof,) of the implicit diagonal stiffness at the time step
     (:func:`dynamics.integrate.implicit_stiffness_filter`), None when no DOF needs it."""
+    filter_damping: np.ndarray | None = None
+    """The filtered DOFs' numerical damping rates [s-1] (:func:`dynamics.integrate.filtered_damping_rate`)."""
 
 
 WHEELSET_MODELS = {
@@ -635,9 +643,11 @@ def build(
 
     # the DOFs above the step's band (omega dt > 1: the high rail modes, a very stiff elastic mode)
     # take their own stiffness implicitly (dynamics.integrate, "Implicit diagonal stiffness")
-    stiffness_filter = implicit_stiffness_filter(system.stiffness_rate(), dt)
+    stiffness_rate = system.stiffness_rate()
+    stiffness_filter = implicit_stiffness_filter(stiffness_rate, dt)
+    filter_damping = filtered_damping_rate(stiffness_rate, dt, stiffness_filter)  # their numerical damping
     if np.all(stiffness_filter == 1.0):
-        stiffness_filter = None
+        stiffness_filter = filter_damping = None
     system.set_stiffness_filter(stiffness_filter)
     track_filter = None if stiffness_filter is None else stiffness_filter[system.track_slice]
 
@@ -702,6 +712,7 @@ def build(
         creep_damping=creep_damping,
         window=track_window,
         stiffness_filter=stiffness_filter,
+        filter_damping=filter_damping,
     )
 
 
@@ -771,6 +782,7 @@ def run(built, settings, *, progress=False):
             implicit_damping=implicit,
             remap=remap,
             stiffness_filter=built.stiffness_filter,
+            filter_damping=built.filter_damping,
         )
     except ContactTableExit as exc:
         raise ContactTableExit(_contact_exit_message(failure, records, exc)) from exc.__cause__

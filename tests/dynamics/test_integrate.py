@@ -9,6 +9,7 @@ from dynamics.integrate import (
     ZhaiIntegrator,
     amplification_matrix,
     check_time_step,
+    filtered_damping_rate,
     implicit_stiffness_filter,
     integrate,
     spectral_radius,
@@ -587,3 +588,33 @@ def test_centred_velocity_is_the_displacement_recurrence_s_and_more_accurate_tha
     centred_error = np.abs(r.v[1:201, 0] - exact).max() / w
     assert centred_error == pytest.approx((OMEGA * dt) ** 2 / 6, rel=0.02)
     assert np.abs(np.array(update) - exact).max() / w == pytest.approx((OMEGA * dt) ** 2 / 3, rel=0.02)
+
+
+def test_filtered_damping_damps_the_stiff_dof_alone_at_its_predicted_rate():
+    # a stiff DOF (Omega = 4, filtered) and a slow one (Omega = 0.1) side by side, undamped. With
+    # the filter, the stiff DOF steps as the plain scheme at Omega_eff = Omega sqrt(D) and, with the
+    # numerical damping c = epsilon dt k, at the damping ratio zeta_eff = epsilon Omega sqrt(D) / 2
+    # (its acceleration D (-k u - c v) / m): its envelope falls as the spectral radius of that
+    # scheme per step (0.794: 8.9e-36 after 350 steps), within a factor 3; without the damping it
+    # rings on; the slow DOF is bit-identical to the run without; and the damped filtered mode is
+    # stable at every Omega
+    dt, beta, epsilon = 1e-3, 0.3, 0.05
+    omega = np.array([4.0, 0.1]) / dt
+    rate = omega**2
+    D = implicit_stiffness_filter(rate, dt, beta=beta)
+    c = filtered_damping_rate(rate, dt, D, epsilon=epsilon)
+    np.testing.assert_allclose(c, [epsilon * dt * rate[0], 0.0])
+    u0 = [1.0, 1.0]
+    damped = integrate(oscillator(omega), u0, [0.0, 0.0], (0.0, 400 * dt), dt, stiffness_filter=D, filter_damping=c)
+    plain = integrate(oscillator(omega), u0, [0.0, 0.0], (0.0, 400 * dt), dt, stiffness_filter=D)
+    np.testing.assert_array_equal(damped.u[:, 1], plain.u[:, 1])
+    assert np.abs(plain.u[-50:, 0]).max() > 0.9
+    rho = spectral_radius(4.0 * np.sqrt(D[0]), zeta=epsilon * 4.0 * np.sqrt(D[0]) / 2)
+    assert rho == pytest.approx(0.794, abs=1e-3)
+    measured = np.abs(damped.u[-50:, 0]).max()
+    assert rho**350 / 3 < measured < 3 * rho**350
+    for Omega in np.geomspace(1.001, 1e4, 60):
+        d = 1.0 / (1.0 + beta * Omega**2)
+        assert spectral_radius(Omega * np.sqrt(d), zeta=epsilon * Omega * np.sqrt(d) / 2) <= 1.0 + 1e-12
+    with pytest.raises(ValueError, match="filter_damping"):
+        integrate(oscillator(omega), u0, [0.0, 0.0], (0.0, 10 * dt), dt, filter_damping=c)

@@ -81,7 +81,7 @@ def test_production_step_keeps_forces_diff_and_the_sleeper_line_of_a_quarter_of_
 def test_production_step_keeps_the_forces_under_white_noise_on_independent_rails(inputs):
     # 300 km/h, independent white-noise roughness 0-500 Hz on the two rails (roll and lateral
     # excitation, the lateral creep damping implicit), RW, 0.3 s: forces within 1 % RMS of their
-    # dynamic part. Measured: vertical 0.47 %, lateral 0.78 % (1.9 % with the creep forces recorded
+    # dynamic part. Measured: vertical 0.46 %, lateral 0.80 % (1.9 % with the creep forces recorded
     # at the update's velocity instead of the centred one; 0.9 % / 1.4 % at 83.3 us)
     step = CONFIG["cases"]["white_noise_independent_v300"]["time_step"]
     built, result = _run(inputs, "white_noise_independent_v300", "rigid", step)
@@ -89,3 +89,27 @@ def test_production_step_keeps_the_forces_under_white_noise_on_independent_rails
     _, reference = _run(inputs, "white_noise_independent_v300", "rigid", REFERENCE_STEP)
     for name in ("vertical_force", "lateral_force"):
         np.testing.assert_array_less(_relative_error(reference, result, name), 0.01, err_msg=name)
+
+
+@pytest.mark.slow
+def test_window_shifts_at_the_production_step_leave_no_low_frequency_ringing(inputs):
+    # 500 km/h harmonic, RW, 1 s: the vertical force between 10 and 40 Hz on the moving section
+    # (55 shifts) against the fixed full-length one at the same step. Without the filtered DOFs'
+    # numerical damping (dynamics.integrate, filter_damping) each shift left the filtered rail
+    # modes ringing near a quarter of the step rate, aliased by the 4 kHz output into this band:
+    # 0.79 N RMS against 0.084 N. Measured with it: 0.094 N (0.087 N at 25 us)
+    from scipy.signal import welch
+
+    def band(settings):
+        case = dict(CONFIG["cases"]["harmonic_v500"])
+        built = build("harmonic_v500", case, settings, **inputs, model="rigid")
+        ds = run(built, settings)
+        x = ds.vertical_force.sel(wheelset=1, side="left").values
+        f, P = welch(x - x.mean(), fs=1.0 / settings["output_step"], nperseg=2000)
+        inside = (f >= 10.0) & (f <= 40.0)
+        return np.sqrt(np.trapezoid(P[inside], f[inside])), ds.attrs.get("track_window_shifts", 0)
+
+    moving, shifts = band(dict(CONFIG["dynamics"]))
+    fixed, _ = band({**CONFIG["dynamics"], "track_window": None})
+    assert shifts > 50 and fixed < 0.2
+    assert moving < 1.3 * fixed

@@ -56,10 +56,11 @@ track:
 dynamics:
   # s, default step; a case may set its own (dividing output_step). Set by accuracy, not stability:
   # the DOFs with omega dt > 1 (rail modes above 2.5 kHz at 62.5 us) take their own stiffness
-  # implicitly (dynamics.integrate, "Implicit diagonal stiffness"), the lateral creep damping on the
+  # implicitly (dynamics.integrate, "Implicit diagonal stiffness"; with a numerical damping 0.05 dt K_ii
+  # of their own, "Numerical damping of the filtered DOFs"), the lateral creep damping on the
   # rail head is implicit, and the stepped system's highest frequency (the Hertz spring over the rail
   # modes as stepped) is checked before a run (omega dt = 1.63 of the bound 2 at 62.5 us). Against
-  # the scheme before at 6.25 us the forces are within 0.5 % (vertical) and 0.8 % (lateral) RMS of
+  # the scheme before at 6.25 us the forces are within 0.46 % (vertical) and 0.80 % (lateral) RMS of
   # their dynamic part under white noise at 300 km/h, 0.1 % / 0.25 % at 500 km/h harmonic
   # (tests/dynamics/test_time_step.py); at 83.3 us the lateral one is 1.4 %
   time_step: 6.25e-5
