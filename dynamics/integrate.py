@@ -76,10 +76,14 @@ ring: a kick (a moving track section's shift) leaves them ringing near a quarter
 rate, and an output sampled every fourth step aliases that into the lowest frequencies (measured
 at 62.5 us, 500 km/h: 0.8 N RMS of vertical force at 10-40 Hz against 0.09 N on the fixed
 section). A stiffness-proportional damping of those DOFs alone, ``c_i = epsilon dt K_ii``
-(:func:`filtered_damping_rate`, ``epsilon = 0.05``), removes it (0.09 N): its damping ratio as
-stepped is ``epsilon Omega / (2 sqrt(1 + beta Omega^2)) <= epsilon / (2 sqrt(beta)) = 0.046``
-and its explicit rate ``epsilon Omega^2 D < epsilon / beta = 0.17`` stays inside the
-Adams-Bashforth bound 1. It vanishes with ``dt`` and touches no DOF below the threshold.
+(:func:`filtered_damping_rate`, ``epsilon = 0.05``), removes it (0.09 N). A filtered DOF then
+steps as the plain scheme at ``Omega_eff = Omega sqrt(D)`` with the explicit damping ratio
+``zeta = epsilon Omega sqrt(D) / 2 <= epsilon / (2 sqrt(beta)) = 0.046``: its spectral radius
+(:func:`spectral_radius`) stays below 1 at every ``Omega`` (0.79 per step at ``Omega = 4``),
+approaching 1 as ``Omega`` grows, where ``Omega_eff -> 1 / sqrt(beta) = 1.83`` meets the
+explicitly damped scheme's bound (about 1.83 at that ``zeta``): ``epsilon`` has no room to grow
+(0.1 is unstable from ``Omega`` of about 5). It vanishes with ``dt`` and touches no DOF below the
+threshold.
 
 Centred velocity. The velocity of the update is the two-step Adams-Bashforth integral of the
 acceleration, which lags the displacement recurrence's own, centred, velocity ``(u_{n+1} -
