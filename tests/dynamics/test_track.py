@@ -294,6 +294,26 @@ def test_max_frequency_against_dense_eigenvalues(values, branches):
 
 
 @pytest.mark.parametrize("branches", BRANCHES)
+def test_filtered_max_frequency_is_the_dense_top_eigenvalue_of_the_stepped_track(values, branches):
+    # the track as the integrator steps it with the implicit diagonal stiffness: the top eigenvalue
+    # of D M^-1 K (D of dynamics.integrate.implicit_stiffness_filter at a step that filters the
+    # upper half of the spectrum) against the dense generalised eigenproblem (K, M / D); D = 1 gives
+    # max_frequency; the filter lowers it. Lanczos to 1e-8, compared to 1e-7
+    from dynamics.integrate import implicit_stiffness_filter
+
+    track = Track(values, 12, 26, timoshenko_branches=branches)
+    K = track.stiffness_matrix().toarray()
+    dt = 1.0 / (2 * np.pi * track.max_frequency) * 3.0  # omega dt = 3 at the top
+    D = implicit_stiffness_filter(track.stiffness_diagonal() / track.mass, dt)
+    assert 0 < np.sum(D < 1) < track.n_dof
+    lam = scipy.linalg.eigh(K, np.diag(track.mass / D), eigvals_only=True)
+    f = track.filtered_max_frequency(D)
+    np.testing.assert_allclose(f, np.sqrt(lam.max()) / (2 * np.pi), rtol=1e-7)
+    np.testing.assert_allclose(track.filtered_max_frequency(np.ones(track.n_dof)), track.max_frequency, rtol=1e-7)
+    assert f < 0.8 * track.max_frequency
+
+
+@pytest.mark.parametrize("branches", BRANCHES)
 @pytest.mark.parametrize(
     ("n_sleepers", "n_modes", "lanczos_for"),
     [(10, 5, "lower"), (10, 11, None), (10, 12, None), (10, 44, None), (12, 26, None), (15, 64, None)],

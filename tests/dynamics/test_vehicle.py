@@ -283,3 +283,16 @@ def test_gyroscopic_options(vehicle):
     with pytest.raises(ValueError, match="gyroscopic: expected one of"):
         vehicle.gyroscopic_matrix(100.0, "euler")
     assert not vehicle.gyroscopic_matrix(100.0, "none").any()
+
+
+def test_compiled_maxwell_terms_are_the_element_rates_and_forces(vehicle):
+    # Vehicle.maxwell_terms (one compiled pass) against maxwell_rates and -G^T maxwell_forces, with
+    # deflections on both sides of the blow-off force (3 kN): to rounding
+    rng = np.random.default_rng(4)
+    velocity = rng.standard_normal(vehicle.n_dof)
+    deflection = np.array([0.5, -1.0, 2.0, -3.0]) * 3000.0 / vehicle.maxwell_series_stiffness
+    load, rate = rng.standard_normal(vehicle.n_dof), np.empty(vehicle.n_maxwell)
+    expected_load = load - vehicle.maxwell_G.T @ vehicle.maxwell_forces(deflection)
+    vehicle.maxwell_terms(velocity, deflection, load, rate)
+    np.testing.assert_allclose(rate, vehicle.maxwell_rates(velocity, deflection), rtol=1e-13)
+    np.testing.assert_allclose(load, expected_load, rtol=1e-13, atol=1e-9 * np.abs(expected_load).max())
