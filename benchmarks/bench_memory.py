@@ -44,6 +44,7 @@ import platform
 import resource
 import subprocess
 import sys
+import tempfile
 import time
 import tracemalloc
 
@@ -124,14 +125,22 @@ def _build_case_track(values, duration, window=None):
 
 def child_run(case_name, duration, window, dtype):
     """Build and run ``duration`` [s] of ``case_name`` in this process, windowed (``window`` [m])
-    or not, recording ``dtype``; print one JSON line: build and run wall time, peak RSS."""
+    or not, recording ``dtype`` to a NetCDF file as the run goes (the pipeline's runs,
+    ``dynamics.simulate.run``'s ``path``); print one JSON line: build and run wall time, peak RSS,
+    the samples and their size in memory and on disk."""
     values = _values()
     settings = dict(CONFIG["dynamics"], track_window=window, output_dtype=dtype)
     start = time.perf_counter()
     built = _build_case(values, duration, settings, case_name)
     built_at = time.perf_counter()
-    dataset = run(built, settings)
-    done = time.perf_counter()
+    with tempfile.TemporaryDirectory() as spool:
+        path = os.path.join(spool, "run.nc")
+        with run(built, settings, path=path) as dataset:
+            done = time.perf_counter()
+            _print_run(built, settings, duration, dataset, start, built_at, done, os.path.getsize(path))
+
+
+def _print_run(built, settings, duration, dataset, start, built_at, done, file_size):
     simulated = settings["lead_in"] + duration
     print(
         json.dumps(
@@ -144,7 +153,8 @@ def child_run(case_name, duration, window, dtype):
                 length=built.track.length,
                 samples=dataset.sizes["time"],
                 dataset=dataset.nbytes / MIB,
-                shifts=dataset.attrs.get("track_window_shifts", 0),
+                file=file_size / MIB,
+                shifts=int(dataset.attrs.get("track_window_shifts", 0)),
             )
         )
     )
@@ -284,7 +294,7 @@ def main():
             f"{head} track {record['length']:.0f} m, {record['dofs']} DOFs, {record['shifts']} shifts; build "
             f"{record['build']:.1f} s, run {record['run']:.0f} s = {record['rate']:.2f} wall s per simulated s; "
             f"peak RSS {record['rss']:.0f} MiB ({seen:.0f} MiB seen); {record['samples']} samples, dataset "
-            f"{record['dataset']:.0f} MiB"
+            f"{record['dataset']:.0f} MiB written as the run went ({record['file']:.0f} MiB compressed on disk)"
         )
     record, _ = spawn(["--child-records"], args.limit_gib)
     step = dynamics["output_step"]

@@ -123,6 +123,13 @@ def _zhai_update(u, v, a, a_prev, dt, psi, phi, n_second):
         v[i] += va * a[i] - vp * a_prev[i]
 
 
+@numba.njit(cache=True)
+def _filtered(a, D, gain, v, out):
+    """``out = D a - gain v``: the stiffness filter's scaling and its numerical damping, one pass."""
+    for i in range(out.size):
+        out[i] = a[i] * D[i] - gain[i] * v[i]
+
+
 CHECK_EVERY = 100
 """Default steps between two instability checks of :func:`integrate` (and its ``remap`` calls)."""
 
@@ -498,10 +505,10 @@ class ZhaiIntegrator:
             raise ValueError(f"acceleration(t, u, v) returned shape {np.shape(a)}, expected {self.u.shape}")
         if self.stiffness_filter is None:
             np.copyto(out, a)
-        else:
+        elif self._damping_gain is None:
             np.multiply(a, self.stiffness_filter, out=out)
-            if self._damping_gain is not None:
-                out -= self._damping_gain * self.v
+        else:
+            _filtered(a, self.stiffness_filter, self._damping_gain, self.v, out)
         if not self.implicit_damping or previous is None:
             return out
         np.subtract(out, previous, out=out)

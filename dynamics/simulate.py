@@ -19,7 +19,6 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-import xarray as xr
 from scipy.interpolate import CubicSpline
 
 from dynamics.contact.geometry import rail_placement
@@ -34,14 +33,9 @@ from dynamics.integrate import (
     implicit_stiffness_filter,
     integrate,
 )
-from dynamics.stability import (
-    GROWTH_FACTOR,
-    GROWTH_RATE_LIMIT,
-    ROUND_OFF_AMPLITUDE,
-    ROUND_OFF_GROWTH_FACTOR,
-    lateral_growth,
-)
-from dynamics.system import SIDE_SIGN, CoupledSystem, RailGeometry
+from dynamics.output import OUTPUT_DTYPES, Records, SpooledRecords, modal_mask, sample
+from dynamics.stability import lateral_growth
+from dynamics.system import CoupledSystem, RailGeometry
 from dynamics.track import Track, TrackWindow, n_sleepers_for_length, required_length, window_size
 from dynamics.track.window import DEFAULT_SHIFT
 from dynamics.vehicle import GYROSCOPIC_OPTIONS, N_WHEELSETS, Vehicle
@@ -145,11 +139,6 @@ WHEEL_KINEMATICS = ("fe_tread", "axle_slope")
 """How an elastic wheelset moves its wheels (:mod:`dynamics.wheelset`): with the FE tread motion
 at the nominal contact point, or rigid and perpendicular to the axle (the study's assumption).
 A case's ``wheel_kinematics``, else ``dynamics.wheel_kinematics``, else ``axle_slope``."""
-
-
-OUTPUT_DTYPES = ("float64", "float32")
-"""Precision of the recorded samples (``dynamics.output_dtype``, default float64): float32 halves
-the output's memory (60 s at 4 kHz: about 0.9 KiB per sample instead of 1.8), to 7 digits."""
 
 
 CONTACT_MODELS = ("multipoint", "table")
@@ -706,7 +695,7 @@ def build(
         model=model,
         omega_max=omega_max,
         wheelset_mass_record=mass_record,
-        frozen=np.flatnonzero(_modal_mask(vehicle)) if variant["quasi_static"] else np.zeros(0, dtype=int),
+        frozen=np.flatnonzero(modal_mask(vehicle)) if variant["quasi_static"] else np.zeros(0, dtype=int),
         modal_frequency_factor=factor,
         contact_model=contact_model,
         creep_damping=creep_damping,
@@ -716,18 +705,30 @@ def build(
     )
 
 
-def run(built, settings, *, progress=False):
-    """Integrate a built case and return its output dataset."""
+def run(built, settings, *, progress=False, path=None):
+    """Integrate a built case and return its output dataset (:mod:`dynamics.output`).
+
+    With ``path``, the samples are written to that NetCDF file as the run goes
+    (:class:`dynamics.output.SpooledRecords`) and the dataset returned is opened from it: the run's
+    memory is then independent of its duration. The caller closes the dataset and owns the file
+    (incomplete after a failed run). Without it, the samples are kept in memory.
+    """
     system, dt = built.system, built.time_step
     stride = max(1, int(round(settings["output_step"] / dt)))
     n_lead = int(round(built.lead_in / dt))
     n_total = n_lead + int(round(built.duration / dt))
     n_lead = (n_lead // stride) * stride
-    records = _Records((n_total - n_lead) // stride + 1, settings.get("output_dtype", "float64"))
+    dtype = settings.get("output_dtype", "float64")
+    if dtype not in OUTPUT_DTYPES:
+        raise CaseError(f"dynamics.output_dtype: expected one of {OUTPUT_DTYPES}, got {dtype!r}")
+    if path is None:
+        records = Records(built, (n_total - n_lead) // stride + 1, dtype)
+    else:
+        records = SpooledRecords(built, path, dtype)
 
     def store(t, u, v, a):
         if t >= n_lead * dt - 0.5 * dt:
-            records.append(_record(system, t, u, v))
+            records.append(sample(system, t, u, v))
 
     failure = {}
     frozen = built.frozen  # quasi-static model: the held DOFs keep u0 (zero velocity, no acceleration)
@@ -785,302 +786,30 @@ def run(built, settings, *, progress=False):
             filter_damping=built.filter_damping,
         )
     except ContactTableExit as exc:
-        raise ContactTableExit(_contact_exit_message(failure, records, exc)) from exc.__cause__
-    ds = _dataset(built, records, stride * dt)
+        message = _contact_exit_message(failure, records.lateral_history(), exc)
+        records.close()
+        raise ContactTableExit(message) from exc.__cause__
+    except BaseException:
+        records.close()
+        raise
+    window = {}
     if built.window is not None:
-        ds.attrs.update(track_window_shift=built.window.shift, track_window_shifts=built.window.shifts)
-    return ds
+        window = {"track_window_shift": built.window.shift, "track_window_shifts": built.window.shifts}
+    return records.dataset(stride * dt, window)
 
 
-def _contact_exit_message(failure, records, exc):
-    """What :class:`ContactTableExit` says: the wheelset furthest off centre, the time, the growth."""
+def _contact_exit_message(failure, history, exc):
+    """What :class:`ContactTableExit` says: the wheelset furthest off centre, the time, the growth of
+    ``history`` (time, wheelset lateral displacements) before it."""
     y = failure["y"]
     k = int(np.argmax(np.abs(y)))
     message = (
         f"wheelset {k + 1} left the contact table at t = {failure['t']:.6g} s with a lateral displacement "
         f"of {y[k] * 1e3:.3g} mm ({exc})"
     )
-    if len(records) >= 6:
-        growth = lateral_growth(records["time"], records["vehicle_lateral"])
+    if len(history[0]) >= 6:
+        growth = lateral_growth(*history)
         if growth.unstable:
             return f"lateral instability: {message}; {growth.message([f'wheelset {i}' for i in range(1, 5)])}"
         return f"{message}; no exponential growth of the lateral motion detected before (rate {growth.rate:.3g} 1/s)"
     return message
-
-
-class _Records:
-    """Output samples of a run in arrays allocated for ``capacity`` samples at the first one: the
-    run's memory grows with its output, not with a Python object per sample. ``dtype`` of the
-    samples (``dynamics.output_dtype``); the time stays float64."""
-
-    def __init__(self, capacity, dtype="float64"):
-        if dtype not in OUTPUT_DTYPES:
-            raise CaseError(f"dynamics.output_dtype: expected one of {OUTPUT_DTYPES}, got {dtype!r}")
-        self.capacity, self.count, self.arrays, self.dtype = capacity, 0, None, dtype
-
-    def append(self, sample):
-        if self.arrays is None:
-            self.arrays = {
-                k: np.empty((self.capacity,) + np.shape(v), dtype="float64" if k == "time" else self.dtype)
-                for k, v in sample.items()
-            }
-        for name, value in sample.items():
-            self.arrays[name][self.count] = value
-        self.count += 1
-
-    def __len__(self):
-        return self.count
-
-    def __getitem__(self, name):
-        """The samples of quantity ``name`` so far, (count, ...)."""
-        return self.arrays[name][: self.count]
-
-
-def _record(system, t, u, v):
-    """One output sample: per wheel the resultant of its contact patches (forces summed, contact
-    geometry and creepages weighted by the patches' normal forces, :meth:`ContactState.resultant`),
-    and with more than one patch per wheel the patches' own normal forces and contact positions."""
-    c = system.contact_state(t, u, v)
-    uv = u[system.vehicle_slice]
-    s = SIDE_SIGN
-    force = c.wheel_force()
-    means = c.resultants(_RECORD_MEANS)
-    rec = dict(
-        time=t,
-        normal_force=c.total("normal_force"),
-        vertical_force=force[:, 2],
-        lateral_force=-s * force[:, 1],
-        creep_force_longitudinal=c.total("creep_force_longitudinal"),
-        creep_force_lateral=c.total("creep_force_lateral"),
-        rail_vertical_displacement=c.rail_vertical,
-        rail_lateral_displacement=-s * c.rail_lateral,
-        wheel_roll=c.wheel_rotation[:, 0],
-        wheel_yaw=c.wheel_rotation[:, 2],
-        irregularity=c.irregularity_vertical,
-        wheel_radius_deviation=c.radius_deviation,
-        contact_semi_axis_a=means[-2],
-        contact_semi_axis_b=means[-1],
-        wheel_angle=system.wheel_angle(t, u),
-        vehicle=uv.copy(),
-        vehicle_lateral=uv[system.wheelset_lateral_dofs],
-        yaw_damper_force=system.vehicle.maxwell_forces(v[system.maxwell_slice]),
-    )
-    for name, mean in zip(PATCH_RESULTANTS, means):
-        rec[name] = mean
-    if system.n_patches > 1:
-        carries = c.normal_force > 0.0
-        rec["patch_normal_force"] = c.normal_force.copy()
-        rec["patch_wheel_contact_y"] = np.where(carries, c.wheel_contact_y, np.nan)
-    return rec
-
-
-PATCH_RESULTANTS = (
-    "wheel_contact_y",
-    "rail_contact_y",
-    "rolling_radius",
-    "contact_angle",
-    "creepage_longitudinal",
-    "creepage_lateral",
-    "creepage_spin",
-)
-"""Per-wheel output quantities that are normal-force-weighted means over the contact patches."""
-
-_RECORD_MEANS = PATCH_RESULTANTS + ("a", "b")  # the patch means of a record, semi-axes last
-
-
-def _dataset(built, records, output_step):
-    system, veh = built.system, built.vehicle
-    t = records["time"]
-    coords = {
-        "time": ("time", t, {"units": "s", "long_name": "time since the start of the run"}),
-        "wheelset": ("wheelset", np.arange(1, N_WHEELSETS + 1), {"long_name": "wheelset number from the front"}),
-        "side": ("side", ["left", "right"], {"long_name": "vehicle side, looking forward"}),
-    }
-    per_wheel = {
-        "normal_force": ("N", "wheel/rail normal force"),
-        "vertical_force": ("N", "vertical force of the wheel on the rail, positive downward"),
-        "lateral_force": ("N", "lateral force of the wheel on the rail, positive towards the field side"),
-        "wheel_contact_y": (
-            "m",
-            "lateral position of the contact point on the wheel from the nominal rolling circle, "
-            "positive towards the field side",
-        ),
-        "rail_contact_y": (
-            "m",
-            "lateral position of the contact point on the rail from the rail profile origin, "
-            "positive towards the field side",
-        ),
-        "rolling_radius": ("m", "wheel rolling radius at the contact point"),
-        "contact_angle": ("rad", "contact angle, positive with the contact plane falling towards the track centre"),
-        "creepage_longitudinal": ("1", "longitudinal creepage"),
-        "creepage_lateral": ("1", "lateral creepage"),
-        "creepage_spin": ("m-1", "spin creepage"),
-        "creep_force_longitudinal": ("N", "longitudinal creep force on the wheel"),
-        "creep_force_lateral": ("N", "lateral creep force on the wheel (contact plane)"),
-        "rail_vertical_displacement": ("m", "vertical displacement of the rail under the wheel, positive downward"),
-        "rail_lateral_displacement": (
-            "m",
-            "lateral displacement of the rail axis under the wheel, positive towards the field side",
-        ),
-        "wheel_roll": ("rad", "roll angle of the wheel (rigid motion plus deformation), vehicle frame"),
-        "wheel_yaw": ("rad", "yaw angle of the wheel (rigid motion plus deformation)"),
-        "irregularity": ("m", "vertical irregularity under the wheel, positive raising the rail head"),
-        "wheel_radius_deviation": (
-            "m",
-            "radius deviation of the wheel at the contact (out-of-roundness), positive where the wheel is larger",
-        ),
-        "contact_semi_axis_a": ("m", "contact ellipse semi-axis in the rolling direction"),
-        "contact_semi_axis_b": ("m", "contact ellipse semi-axis in the lateral direction"),
-    }
-    weighted = PATCH_RESULTANTS + ("contact_semi_axis_a", "contact_semi_axis_b")
-    data = {}
-    for name, (units, long_name) in per_wheel.items():
-        arr = records[name].reshape(len(t), N_WHEELSETS, 2)
-        if name in weighted and system.n_patches > 1:
-            long_name += " (mean over the contact patches weighted by their normal forces)"
-        data[name] = (("time", "wheelset", "side"), arr, {"units": units, "long_name": long_name})
-    if system.n_patches > 1:
-        coords["patch"] = (
-            "patch",
-            np.arange(1, system.n_patches + 1),
-            {"long_name": "contact patch of the wheel, ordered from the flange towards the field side"},
-        )
-        for name, units, long_name in (
-            ("patch_normal_force", "N", "normal force of the contact patch"),
-            (
-                "patch_wheel_contact_y",
-                "m",
-                "lateral position of the contact patch on the wheel from the nominal rolling circle, "
-                "positive towards the field side (NaN: the patch carries no load)",
-            ),
-        ):
-            arr = records[name].reshape(len(t), N_WHEELSETS, 2, system.n_patches)
-            data[name] = (("time", "wheelset", "side", "patch"), arr, {"units": units, "long_name": long_name})
-    data["wheel_angle"] = (
-        ("time", "wheelset"),
-        records["wheel_angle"],
-        {
-            "units": "rad",
-            "long_name": "wheelset rotation angle phi, unwrapped, positive rolling forward (spin perturbation "
-            "included); the wheel's material angle in contact is theta = phi mod 2 pi (wear.roughness)",
-        },
-    )
-    q = records["vehicle"]
-    units_of = {"lateral": "m", "vertical": "m", "roll": "rad", "pitch": "rad", "yaw": "rad", "spin": "rad"}
-    for body in ("carbody", "frame_1", "frame_2"):
-        for dof in ("lateral", "vertical", "roll", "pitch", "yaw"):
-            data[f"{body}_{dof}"] = (
-                ("time",),
-                q[:, veh.dof(f"{body}.{dof}")],
-                {"units": units_of[dof], "long_name": f"{body.replace('_', ' ')} {dof} displacement"},
-            )
-    for dof in ("lateral", "vertical", "roll", "yaw"):
-        cols = [veh.dof(f"wheelset_{i}.{dof}") for i in range(1, N_WHEELSETS + 1)]
-        data[f"wheelset_{dof}"] = (
-            ("time", "wheelset"),
-            q[:, cols],
-            {"units": units_of[dof], "long_name": f"wheelset {dof} displacement (rigid-body DOF)"},
-        )
-    if veh.n_maxwell:
-        coords["yaw_damper"] = ("yaw_damper", [e.name for e in veh.yaw_dampers], {"long_name": "yaw damper"})
-        data["yaw_damper_force"] = (
-            ("time", "yaw_damper"),
-            records["yaw_damper_force"],
-            {
-                "units": "N",
-                "long_name": "yaw damper force (Maxwell element), positive with the frame end ahead of the carbody end",
-            },
-        )
-    if WHEELSET_MODELS[built.model]["elastic"]:
-        ws = veh.wheelsets[0]
-        modes = list(ws.dof_names[5:])
-        cols = [[veh.dof(f"wheelset_{i}.{m}") for m in modes] for i in range(1, N_WHEELSETS + 1)]
-        coords["elastic_mode"] = ("elastic_mode", modes, {"long_name": "elastic wheelset mode (FE label)"})
-        data["modal_coordinate"] = (
-            ("time", "wheelset", "elastic_mode"),
-            q[:, np.array(cols)],
-            {"units": "kg1/2 m", "long_name": "modal coordinate of the mass-normalised elastic mode"},
-        )
-        R = system.R
-        roll_def = np.einsum("kn,tn->tk", R[:, 0, :] * _modal_mask(veh), q).reshape(len(t), N_WHEELSETS, 2)
-        yaw_def = np.einsum("kn,tn->tk", R[:, 2, :] * _modal_mask(veh), q).reshape(len(t), N_WHEELSETS, 2)
-        data["wheel_roll_deformation"] = (
-            ("time", "wheelset", "side"),
-            roll_def,
-            {"units": "rad", "long_name": "roll of the wheel from the axle deformation"},
-        )
-        data["wheel_yaw_deformation"] = (
-            ("time", "wheelset", "side"),
-            yaw_def,
-            {"units": "rad", "long_name": "yaw of the wheel from the axle deformation"},
-        )
-    ds = xr.Dataset(data, coords=coords)
-    exc = built.excitation
-    ds.attrs.update(
-        model=built.model,
-        quasi_static=int(built.frozen.size > 0),
-        wheel_kinematics=getattr(veh.wheelsets[0], "wheel_kinematics", "rigid"),
-        modal_frequency_factor=built.modal_frequency_factor,
-        excitation=exc["type"],
-        speed=built.speed,
-        speed_units="m s-1",
-        time_step=built.time_step,
-        output_step=output_step,
-        lead_in=built.lead_in,
-        track_length=built.track.length,
-        track_sleepers=built.track.n_sleepers,
-        track_modes_per_field=built.track.n_modes,
-        static_wheel_load=float(np.mean(built.wheel_load)),
-        gyroscopic=system.gyroscopic,
-        contact_model=built.contact_model,
-        creep_damping=built.creep_damping,
-        implicit_stiffness_dofs=0 if built.stiffness_filter is None else int(np.sum(built.stiffness_filter < 1.0)),
-        contact_patches_per_wheel=system.n_patches,
-        yaw_dampers=veh.n_maxwell,
-        traction_coefficient=system.traction_coefficient,
-        initial_wheel_angle=system.initial_wheel_angle,
-        initial_wheel_angle_units="rad",
-        **_out_of_roundness_record(system, data["wheel_radius_deviation"][1]),
-        out_of_roundness_max_amplitude_units="m",
-    )
-    for key, value in exc.items():
-        if key != "type":
-            ds.attrs[f"excitation_{key}"] = value
-    growth = lateral_growth(t, data["wheelset_lateral"][1])
-    ds.attrs.update(
-        lateral_growth_rate=growth.rate,
-        lateral_growth_rate_units="s-1",
-        lateral_growth_window=growth.window,
-        lateral_growth_limit=GROWTH_RATE_LIMIT,
-        lateral_growth_amplitude=growth.amplitude,
-        lateral_growth_factor=growth.factor,
-        lateral_growth_factor_limit=GROWTH_FACTOR,
-        lateral_growth_round_off_amplitude=ROUND_OFF_AMPLITUDE,
-        lateral_growth_round_off_factor_limit=ROUND_OFF_GROWTH_FACTOR,
-        lateral_instability=growth.message([f"wheelset {i}" for i in range(1, N_WHEELSETS + 1)]),
-    )
-    ds.attrs.update(built.wheelset_mass_record)  # wheelset_rigid_body: source, both values
-    ds.attrs["wheelset_mass_units"] = "kg; inertias kg m2; difference = vehicle - fe"
-    return ds
-
-
-def _out_of_roundness_record(system, deviation):
-    """Run attributes of the wheels' out-of-roundness: ``out_of_roundness`` ("none", "orders 1-N" or
-    "deviation functions") and ``out_of_roundness_max_amplitude`` [m], the largest order amplitude
-    (the largest recorded ``|Delta r|`` for objects without amplitudes)."""
-    wheels = system.out_of_roundness
-    if wheels is None:
-        return {"out_of_roundness": "none", "out_of_roundness_max_amplitude": 0.0}
-    if all(hasattr(w, "amplitudes") for w in wheels):
-        orders = max(np.size(w.amplitudes) for w in wheels)
-        amplitude = max(float(np.max(w.amplitudes, initial=0.0)) for w in wheels)
-        return {"out_of_roundness": f"orders 1-{orders}", "out_of_roundness_max_amplitude": amplitude}
-    return {"out_of_roundness": "deviation functions", "out_of_roundness_max_amplitude": float(np.abs(deviation).max())}
-
-
-def _modal_mask(vehicle):
-    mask = np.zeros(vehicle.n_dof)
-    for i, name in enumerate(vehicle.dof_names):
-        if name.startswith("wheelset_") and name.split(".")[1] not in RigidWheelset.rigid_dof_names:
-            mask[i] = 1.0
-    return mask

@@ -93,7 +93,7 @@ import numba
 import numpy as np
 
 from dynamics.contact.model import _FIELDS, she_creep_force
-from dynamics.track.kernels import sample_gram
+from dynamics.track.kernels import load_rails, sample_gram, sample_rail
 from dynamics.vehicle import N_WHEELSETS
 
 SIDE_SIGN = np.tile([1.0, -1.0], N_WHEELSETS)  # wheels: ws1 L, ws1 R, ...
@@ -429,24 +429,15 @@ def _creep_damping_correction(
     _damping_gram(wheel, inverse_mass, rail, G, H)
     wheel_rates = np.dot(TR, rv).reshape(n_wheels, 6)
     rail_rates = np.zeros((n_rail, n_wheels))
-    for p in range(S.shape[0] if n_rail else 0):
-        for q in range(3):
-            r, rr = six_rows[q, p], rail_rows[q, p]
-            value = 0.0
-            for k in range(S.shape[1]):
-                value += amp[r, k] * S[p, k] * rail_block[rr, k]
-            rail_rates[q, p] = value
+    if n_rail:
+        sample_rail(rail_block, six_rows, rail_rows, amp, S, rail_rates)
     wheel_load, rail_load = np.empty((n_wheels, 6)), np.empty((n_rail, n_wheels))
     _damping_solve(wheel, rail, H, s, wheel_rates, rail_rates, wheel_load, rail_load)
     back = np.dot(wheel_load.reshape(-1), TR)
     for i in range(rv.size):
         rv[i] -= back[i] / stepped_mass[i]
     if n_rail:
-        for p in range(S.shape[0]):
-            for q in range(3):
-                r, rr, load = six_rows[q, p], rail_rows[q, p], rail_load[q, p]
-                for k in range(S.shape[1]):
-                    rail_block[rr, k] -= load * amp_load[r, k] * S[p, k]
+        load_rails(-rail_load, six_rows, rail_rows, amp_load, S, rail_block)
 
 
 @numba.njit(cache=True)

@@ -66,22 +66,30 @@ def _interrupts_held():
             signal.raise_signal(received[0])
 
 
-def atomic_write(target, write):
-    """Call ``write(temporary_path)``, then rename the temporary file onto ``target``.
-
-    On any failure, or an interrupt, the temporary file is removed and ``target`` is untouched.
-    """
+@contextlib.contextmanager
+def atomic_target(target):
+    """Yield the temporary path to write ``target`` at; rename it onto ``target`` when the block
+    completes (interrupts held for the rename alone, so that a long writer such as a spooled run
+    stays interruptible). On any failure, or an interrupt, the temporary file is removed and
+    ``target`` is untouched."""
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     _remove_orphans(target)
     tmp = _temporary_path(target)
     try:
+        yield tmp
         with _interrupts_held():
-            write(tmp)
             os.chmod(tmp, 0o666 & ~_umask())
             os.replace(tmp, target)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def atomic_write(target, write):
+    """Call ``write(temporary_path)``, then rename the temporary file onto ``target``
+    (:func:`atomic_target`), with interrupts held until the file is in place."""
+    with _interrupts_held(), atomic_target(target) as tmp:
+        write(tmp)
 
 
 def write_netcdf(ds, path):

@@ -425,12 +425,7 @@ class Track:
             rayleigh = x @ self.internal_force(x, zero) / (x @ (self.mass * x))
             if not lam - rayleigh <= MAX_FREQUENCY_RTOL * lam:
                 scale = 1.0 / np.sqrt(self.mass)
-                op = spla.LinearOperator(
-                    (self.n_dof, self.n_dof),
-                    matvec=lambda y: scale * self.internal_force(scale * np.ravel(y), zero),
-                    dtype=float,
-                )
-                lam = spla.eigsh(op, k=1, which="LA", tol=1e-8, v0=x / scale, return_eigenvectors=False)[0]
+                lam = self._top_eigenvalue(scale, x / scale)
             self._max_frequency = float(np.sqrt(lam) / (2.0 * np.pi))
         return self._max_frequency
 
@@ -441,15 +436,19 @@ class Track:
         ``D^1/2 M^-1/2 K M^-1/2 D^1/2`` (rel. 1e-8); with ``D = 1`` it is :attr:`max_frequency`.
         The explicit scheme's bound ``omega dt <= 2`` applies to it."""
         scale = np.sqrt(np.asarray(weight, dtype=float) / self.mass)
+        lam = self._top_eigenvalue(scale, np.random.default_rng(0).standard_normal(self.n_dof))
+        return float(np.sqrt(lam) / (2.0 * np.pi))
+
+    def _top_eigenvalue(self, scale, start):
+        """Top eigenvalue [s-2] of the symmetric ``S K S``, ``S = diag(scale)`` (n_dof,), by Lanczos
+        from ``start`` (rel. 1e-8), ``K`` applied by :meth:`internal_force`."""
         zero = np.zeros(self.n_dof)
         op = spla.LinearOperator(
             (self.n_dof, self.n_dof),
             matvec=lambda y: scale * self.internal_force(scale * np.ravel(y), zero),
             dtype=float,
         )
-        start = np.random.default_rng(0).standard_normal(self.n_dof)
-        lam = spla.eigsh(op, k=1, which="LA", tol=1e-8, v0=start, return_eigenvectors=False)[0]
-        return float(np.sqrt(lam) / (2.0 * np.pi))
+        return spla.eigsh(op, k=1, which="LA", tol=1e-8, v0=start, return_eigenvectors=False)[0]
 
     def rail_weight(self, weight):
         """The six sampled rows (w_L, w_R, v_L, v_R, phi_L, phi_R; ``n_modes`` each) of a per-DOF

@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from dynamics.contact.model import _FIELDS
-from dynamics.simulate import CaseError, ContactTableExit, _contact_exit_message, _Records, build, run
+from dynamics.simulate import CaseError, ContactTableExit, _contact_exit_message, build, run
 from dynamics.system import ContactState, _patch_loads
 from dynamics.vehicle import GRAVITY
 from parameters import ParameterError, load_parameter_set
@@ -102,6 +102,30 @@ def test_harmonic_irregularity_drives_the_force_at_the_passing_frequency(inputs)
     assert abs(peak - built.speed / 1.18) < 1.0
 
 
+def test_spooled_run_writes_the_samples_it_would_hold(inputs, tmp_path, monkeypatch):
+    # A run whose samples go to a file in blocks (the pipeline's runs, memory independent of the
+    # duration) gives the dataset of the run that holds them: every variable and coordinate to the
+    # bit, the same attributes; time is the file's unlimited dimension, the variables compressed.
+    # Blocks of 96 samples: 0.1 s at 4 kHz is 401 samples, four full blocks and a partial one.
+    monkeypatch.setattr("dynamics.output.SPOOL_BLOCK", 96)
+    case, settings = short_case(300.0, 0.1, lead_in=0.02)
+    built = build("spool", case, settings, **inputs)
+    held = run(built, settings)
+    with run(built, settings, path=tmp_path / "run.nc") as spooled:
+        assert held.sizes["time"] == 401 and set(spooled.variables) == set(held.variables)
+        for name, var in held.variables.items():
+            np.testing.assert_array_equal(spooled[name].values, var.values, err_msg=name)
+            assert spooled[name].attrs == var.attrs, name
+        assert spooled.attrs.keys() == held.attrs.keys()
+        for key, value in held.attrs.items():
+            np.testing.assert_array_equal(spooled.attrs[key], value, err_msg=key)
+        assert spooled.encoding["unlimited_dims"] == {"time"}
+        assert spooled["vertical_force"].encoding["zlib"] and spooled["vertical_force"].encoding["chunksizes"][0] == 96
+    with pytest.raises(CaseError, match="dynamics.output_dtype: expected one of.*'float16'"):
+        run(built, {**settings, "output_dtype": "float16"}, path=tmp_path / "bad.nc")
+    assert not (tmp_path / "bad.nc").exists()
+
+
 def test_time_step_above_the_stability_bound_is_refused(inputs):
     # the highest track mode (4 modes per bay: 9.3 kHz) no longer bounds the step near 34 us: the
     # rail modes above omega dt = 1 take their stiffness implicitly (dynamics.integrate), and the
@@ -116,7 +140,7 @@ def test_time_step_above_the_stability_bound_is_refused(inputs):
     assert built.omega_max * 6.25e-5 < 1.7 and built.creep_damping == "implicit"
 
 
-def test_leaving_the_contact_table_names_wheelset_time_and_displacement(inputs):
+def test_leaving_the_contact_table_names_wheelset_time_and_displacement(inputs, tmp_path):
     # A 30 mm lateral (alignment) step of both rails 45 m into the section, reached by the front
     # wheelset after 0.06 s: the wheelsets cannot follow and leave the +-12 mm contact table;
     # the error names the wheelset, the time and its lateral displacement. No exponential growth
@@ -135,17 +159,19 @@ def test_leaving_the_contact_table_names_wheelset_time_and_displacement(inputs):
     ) as error:
         run(built, settings)
     assert "lateral instability" not in str(error.value)
+    # a run writing its samples to a file says the same, from the samples read back
+    with pytest.raises(ContactTableExit) as spooled:
+        run(built, settings, path=tmp_path / "step.nc")
+    assert str(spooled.value) == str(error.value)
 
 
 def test_contact_exit_after_growth_says_lateral_instability():
     # The message of a run whose lateral envelope grew exponentially before it left the table.
     t = np.arange(0.0, 1.0, 2.5e-4)
     y = 1e-6 * np.exp(6.9 * t) * np.sin(2 * np.pi * 6.0 * t)
-    records = _Records(t.size)
-    for ti, yi in zip(t, y):
-        records.append({"time": ti, "vehicle_lateral": np.array([yi, 0.5 * yi, 0.0, 0.0])})
+    history = (t, np.column_stack([y, 0.5 * y, 0 * y, 0 * y]))
     failure = {"t": 1.0, "y": np.array([0.0121, 0.006, 0.0, 0.0])}
-    message = _contact_exit_message(failure, records, ValueError("relative lateral position outside"))
+    message = _contact_exit_message(failure, history, ValueError("relative lateral position outside"))
     assert message.startswith("lateral instability: wheelset 1 left the contact table at t = 1 s")
     assert "12.1 mm" in message and "grows at 6.9 1/s" in message
 

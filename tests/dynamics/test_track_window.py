@@ -208,16 +208,14 @@ def test_windowed_run_matches_the_full_length_track(inputs):
 
 
 def test_float32_records_keep_the_time_in_float64():
-    from dynamics.simulate import _Records
+    from dynamics.output import Records
 
-    records = _Records(3, "float32")
+    records = Records(None, 3, "float32")
     for k in range(3):
         records.append({"time": 1.0 + k * 2.5e-4 + 1e-12, "vertical_force": np.full(8, 70e3 + k / 3)})
     assert records["time"].dtype == np.float64 and records["time"][1] == 1.0 + 2.5e-4 + 1e-12
     assert records["vertical_force"].dtype == np.float32
     np.testing.assert_allclose(records["vertical_force"][:, 0], 70e3 + np.arange(3) / 3, rtol=1e-7)
-    with pytest.raises(CaseError, match="dynamics.output_dtype"):
-        _Records(3, "float16")
 
 
 def line_amplitude(t, x, frequency):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pipeline.io import write_netcdf
+from pipeline.io import atomic_target, write_netcdf
 from pipeline.provenance import add_provenance, config_hash
 from pipeline.source import library_sha256
 
@@ -98,6 +98,16 @@ WRITER = textwrap.dedent("""
         write_netcdf(ds, sys.argv[1])
         print("not reached")
 """)
+
+
+def test_a_failed_writer_of_a_temporary_target_leaves_nothing(tmp_path):
+    # a long writer (a run spooling its samples) fails or is interrupted half-way: no file is left
+    for error in (RuntimeError("the run failed"), KeyboardInterrupt()):
+        with pytest.raises(type(error)):
+            with atomic_target(tmp_path / "run.nc") as tmp:
+                tmp.write_bytes(b"half-written")
+                raise error
+        assert list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.parametrize("name, code", [("SIGINT", -signal.SIGINT), ("SIGTERM", 128 + signal.SIGTERM)])

@@ -13,11 +13,12 @@ import time
 import xarray as xr
 
 from dynamics.contact.profiles import load_profile
+from dynamics.output import set_attributes
 from dynamics.simulate import build, run
 from dynamics.track import TRACK_KEYS
 from dynamics.vehicle import VEHICLE_KEYS
 from parameters import load_parameter_set
-from pipeline.io import write_netcdf
+from pipeline.io import atomic_target
 from pipeline.provenance import add_provenance
 from pipeline.rule import rule_errors_logged
 
@@ -102,27 +103,30 @@ def main(inputs, output, case_name, case, settings, model, log_path, progress=Fa
         time.perf_counter() - start,
     )
     start = time.perf_counter()
-    # the bar (tqdm writes to stderr) as lines of the log, next to the logging records
-    with open(log_path, "a") as log_file, contextlib.redirect_stderr(ProgressLines(log_file)):
-        ds = run(built, settings, progress=progress)
-    wall = time.perf_counter() - start
-    simulated = built.lead_in + built.duration
-    log.info("integrated %.2f s in %.1f s wall (%.1f s per simulated s)", simulated, wall, wall / simulated)
-    ds.attrs["wall_seconds_per_simulated_second"] = wall / simulated
-    ds = add_provenance(
-        ds,
-        rule=rule,
-        script="simulate_coupled",
-        title=f"Coupled vehicle/track run: case {case_name}, {model} wheelsets",
-        config={"case": case, "settings": settings, "model": model},
-        references=("zhong2013", "zhai2009", "zhai2007", "zhai1996", "kalker1990", "shen1983"),
-        inputs=[
-            inputs[k]
-            for k in ("vehicle", "track", "contact", "wheelset", "wheel", "rail", "irregularity")
-            if k in inputs.keys()
-        ],
-    )
-    write_netcdf(ds, output)
+    # the samples go to the output's temporary file as the run goes (memory independent of the
+    # duration); the bar (tqdm writes to stderr) as lines of the log, next to the logging records
+    with atomic_target(output) as spool:
+        with open(log_path, "a") as log_file, contextlib.redirect_stderr(ProgressLines(log_file)):
+            ds = run(built, settings, progress=progress, path=spool)
+        wall = time.perf_counter() - start
+        simulated = built.lead_in + built.duration
+        log.info("integrated %.2f s in %.1f s wall (%.1f s per simulated s)", simulated, wall, wall / simulated)
+        ds.attrs["wall_seconds_per_simulated_second"] = wall / simulated
+        attrs = add_provenance(
+            ds,
+            rule=rule,
+            script="simulate_coupled",
+            title=f"Coupled vehicle/track run: case {case_name}, {model} wheelsets",
+            config={"case": case, "settings": settings, "model": model},
+            references=("zhong2013", "zhai2009", "zhai2007", "zhai1996", "kalker1990", "shen1983"),
+            inputs=[
+                inputs[k]
+                for k in ("vehicle", "track", "contact", "wheelset", "wheel", "rail", "irregularity")
+                if k in inputs.keys()
+            ],
+        ).attrs
+        ds.close()
+        set_attributes(spool, attrs)
 
 
 if __name__ == "__main__":
