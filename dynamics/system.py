@@ -87,13 +87,14 @@ creep damping's solver then applies ``D M^-1`` (:meth:`CoupledSystem.set_stiffne
 """
 
 import operator
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numba
 import numpy as np
 
 from dynamics.contact.model import _FIELDS, she_creep_force
-from dynamics.track.kernels import load_rails, sample_gram, sample_rail
+from dynamics.track.kernels import load_rails, sample_gram, sample_rail, sample_rails
 from dynamics.vehicle import N_WHEELSETS
 
 SIDE_SIGN = np.tile([1.0, -1.0], N_WHEELSETS)  # wheels: ws1 L, ws1 R, ...
@@ -447,6 +448,87 @@ def _track_acceleration(f_contact, f_internal, mass, out):
         out[i] = (f_contact[i] - f_internal[i]) / mass[i]
 
 
+@numba.njit(cache=True)
+def _wheel_poses(
+    TR, uv, vv, ru, rv, six_rows, rail_rows, amp, S, side, z_seen, y_irr, geometry, disp, rate, rail, pose
+):
+    """The first half of an acceleration, one compiled pass: the wheels' displacements and rates
+    ``TR u_v``, ``TR v_v`` into ``disp``, ``rate`` (wheels, 6); the rail axis state at the wheels
+    (:func:`~dynamics.track.kernels.sample_rails` of the rail blocks ``ru``, ``rv`` with the
+    sampling ``six_rows, rail_rows, amp, S``) into ``rail`` (6, wheels); the poses of
+    :func:`_contact_poses` into ``pose``."""
+    disp[:] = np.dot(TR, uv).reshape(disp.shape)
+    rate[:] = np.dot(TR, vv).reshape(rate.shape)
+    sample_rails(ru, rv, six_rows, rail_rows, amp, S, rail)
+    _contact_poses(side, disp, rail[0], rail[1], rail[2], z_seen, y_irr, geometry, pose)
+
+
+@numba.njit(cache=True)
+def _contact_loads(
+    side,
+    disp,
+    rate,
+    contact,
+    rail,
+    vertical_slope,
+    speed,
+    nominal_radius,
+    head_height,
+    spin_moment,
+    TR,
+    six_rows,
+    rail_rows,
+    amp,
+    S,
+    f_internal,
+    track_mass,
+    creepage,
+    creep,
+    arm,
+    lever_y,
+    force,
+    moment,
+    f_vehicle,
+    f_rail,
+    a_track,
+):
+    """The second half, one compiled pass: creepages, creep forces and patch loads
+    (:func:`_patch_loads`, the rail velocities ``rail[3:]``), the wheels' loads summed
+    (:func:`_wheel_loads`), their generalised force on the vehicle ``TR^T`` into ``f_vehicle``,
+    on the rail modes (:func:`~dynamics.track.kernels.load_rails`) into ``f_rail`` (rail rows,
+    n_modes, zeroed here) and the track's accelerations ``(f_rail - f_internal) / m`` into
+    ``a_track``."""
+    _patch_loads(
+        side,
+        disp,
+        rate,
+        contact,
+        rail[3:],
+        vertical_slope,
+        speed,
+        nominal_radius,
+        head_height,
+        spin_moment,
+        creepage,
+        creep,
+        arm,
+        lever_y,
+        force,
+        moment,
+    )
+    n_wheels = side.size
+    wheel_load, rail_load = np.empty((n_wheels, 6)), np.empty((3, n_wheels))
+    _wheel_loads(force, moment, arm, lever_y, head_height, wheel_load, rail_load)
+    f_vehicle[:] = np.dot(wheel_load.reshape(-1), TR)
+    f_rail[:] = 0.0
+    load_rails(rail_load, six_rows, rail_rows, amp, S, f_rail)
+    n_rail = f_rail.size
+    flat = f_rail.reshape(-1)
+    for i in range(a_track.size):
+        f = flat[i] if i < n_rail else 0.0
+        a_track[i] = (f - f_internal[i]) / track_mass[i]
+
+
 @dataclass(frozen=True)
 class RailGeometry:
     """Placement of the rail profiles and of the wheels in the contact library's side frame.
@@ -468,6 +550,12 @@ class RailGeometry:
     wheel_lateral: float
     nominal_radius: float
     head_height: float
+
+
+_Patches = namedtuple("_Patches", "contact creepage lever_y arm yaw position")
+"""The patch arrays of an acceleration that the creep damping's solver needs: the contact fields
+(fields, wheels, patches), the creepages (3, wheels, patches), levers, arms, the wheels' yaw (8,)
+and track positions (8,)."""
 
 
 @dataclass(slots=True)
@@ -682,6 +770,15 @@ class CoupledSystem:
         self._stacked = None, None, ()
         stacked = (*_FIELDS, "creepage_longitudinal", "creepage_lateral", "creepage_spin")
         self._stacked_fields = operator.attrgetter(*stacked)
+        # the modal track's sampled rails: the compiled path of _acceleration and its work arrays
+        self._sampled_track = hasattr(track, "point_sampling")
+        if self._sampled_track:
+            self._rail_entries = track.slices["sleeper_vertical"].start
+            self._work = {
+                "rail": np.empty((6, N_WHEELS)),
+                "pose": np.empty((6, N_WHEELS)),
+                "rail_load": np.empty((self._rail_entries // max(track.n_modes, 1), track.n_modes)),
+            }
         self._set_out_of_roundness(out_of_roundness, initial_wheel_angle)
         if not np.isfinite(traction_coefficient):
             raise ValueError(f"traction_coefficient: expected a finite number, got {traction_coefficient!r}")
@@ -854,17 +951,16 @@ class CoupledSystem:
         count as infinitely heavy. With a stiffness filter (:meth:`set_stiffness_filter`) ``D M^-1``
         takes the place of ``M^-1``.
         """
-        a, c = self._acceleration(t, u, v)
-        return a, self._creep_damping_solver(c, held)
+        a, patches = self._acceleration(t, u, v)
+        return a, self._creep_damping_solver(patches, held)
 
-    def _creep_damping_solver(self, c, held):
+    def _creep_damping_solver(self, patches, held):
         """``solve(r, s)`` of :meth:`acceleration_and_damping`: one call of the compiled
-        :func:`_creep_damping_correction` with the arrays of ``c``."""
-        contact, creepage = self._contact_arrays(c)
-        yaw = c.wheel_rotation[:, 2]
+        :func:`_creep_damping_correction` with the patch arrays ``patches`` (:class:`_Patches`)."""
+        contact, creepage, lever_y, arm, yaw, position = patches
         inverse_mass = self.wheel_inverse_mass(held)
         if self.track.n_dof:  # the rail's inverse mass at the wheels, unit modal masses
-            sampling = self.track.point_sampling(c.position, self.side_index, self._filters[1])
+            sampling = self.track.point_sampling(position, self.side_index, self._filters[1])
             rows = self.track.slices["sleeper_vertical"].start  # the rail block's entries
         else:  # rigid track: the wheels alone
             sampling, rows = self._no_sampling, 0
@@ -876,8 +972,8 @@ class CoupledSystem:
                 SIDE_SIGN,
                 yaw,
                 contact,
-                c.lever_y,
-                c.arm,
+                lever_y,
+                arm,
                 creepage,
                 self.speed,
                 self.geometry.head_height,
@@ -928,20 +1024,67 @@ class CoupledSystem:
         return self._inverse_mass
 
     def _acceleration(self, t, u, v):
-        """:meth:`acceleration` and the contact state it used."""
-        veh = self.vehicle
+        """:meth:`acceleration` and the arrays of its contact patches (:class:`_Patches`): on the
+        modal track in two compiled passes around the contact model (:meth:`_sampled_acceleration`),
+        on a track stand-in (rigid, lumped rails) through :meth:`contact_state`."""
+        if self._sampled_track:
+            return self._sampled_acceleration(t, u, v)
         c = self.contact_state(t, u, v)
         f_vehicle, f_track = self.contact_forces(c)
         uv, vv = u[self.vehicle_slice], v[self.vehicle_slice]
         a = np.empty(self.n_dof)
+        self._vehicle_acceleration(uv, vv, v, f_vehicle, a)
+        f_internal = self.track.internal_force(u[self.track_slice], v[self.track_slice])
+        _track_acceleration(f_track, f_internal, self.track.mass, a[self.track_slice])
+        contact, creepage = self._contact_arrays(c)
+        return a, _Patches(contact, creepage, c.lever_y, c.arm, c.wheel_rotation[:, 2], c.position)
+
+    def _sampled_acceleration(self, t, u, v):
+        """:meth:`_acceleration` on the modal track: the steps of :meth:`contact_state` and
+        :meth:`contact_forces` in :func:`_wheel_poses`, the contact model's ``evaluate_poses`` and
+        :func:`_contact_loads` (the same numbers, fewer calls)."""
+        track, w = self.track, self._work
+        uv, ut = u[self.vehicle_slice], u[self.track_slice]
+        vv, vt = v[self.vehicle_slice], v[self.track_slice]
+        x = self.positions(t)
+        S, six_rows, rail_rows, amp = track.point_sampling(x, self.side_index)[:4]
+        z_irr, dz_irr, y_irr, _ = self.excitation.at_rails(x, self._right)
+        if self.out_of_roundness is not None:
+            deviation, deviation_rate = self.radius_deviation(t, u, v)
+            z_irr, dz_irr = z_irr + deviation, dz_irr + deviation_rate / self.speed
+        rows = self._rail_entries
+        ru, rv = ut[:rows].reshape(-1, track.n_modes), vt[:rows].reshape(-1, track.n_modes)
+        disp, rate, rail, pose = np.empty((N_WHEELS, 6)), np.empty((N_WHEELS, 6)), w["rail"], w["pose"]
+        _wheel_poses(
+            self._TR, uv, vv, ru, rv, six_rows, rail_rows, amp, S, SIDE_SIGN, z_irr, y_irr, self._geometry, disp,
+            rate, rail, pose,
+        )  # fmt: skip
+        contact = self.contact.evaluate_poses(pose, self._compliance)
+        if self.out_of_roundness is not None:
+            contact[_RADIUS] += deviation[:, None]
+        f_internal = track.internal_force(ut, vt)
+        P = self.n_patches
+        creepage, creep, lever_y = np.empty((3, N_WHEELS, P)), np.empty((3, N_WHEELS, P)), np.empty((N_WHEELS, P))
+        arm, force, moment = np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3))
+        a = np.empty(self.n_dof)
+        f_vehicle = np.empty(self.n_vehicle)
+        _contact_loads(
+            SIDE_SIGN, disp, rate, contact, rail, dz_irr, self.speed, self.geometry.nominal_radius,
+            self.geometry.head_height, self.contact.spin_moment, self._TR, six_rows, rail_rows, amp, S, f_internal,
+            track.mass, creepage, creep, arm, lever_y, force, moment, f_vehicle, w["rail_load"], a[self.track_slice],
+        )  # fmt: skip
+        self._vehicle_acceleration(uv, vv, v, f_vehicle, a)
+        return a, _Patches(contact, creepage, lever_y, arm, disp[:, 5], x)
+
+    def _vehicle_acceleration(self, uv, vv, v, f_vehicle, a):
+        """The vehicle's accelerations ``(f_gravity + f + f_drive - K u - (C + G) v) / m`` and the
+        Maxwell states' rates into ``a``, the elements' forces added into ``f_vehicle``."""
+        veh = self.vehicle
         if self.n_first_order:
             veh.maxwell_terms(vv, v[self.maxwell_slice], f_vehicle, a[self.maxwell_slice])
         if self._drive is not None:
             f_vehicle = f_vehicle + self._drive
         a[self.vehicle_slice] = (veh.gravity + f_vehicle - veh.K @ uv - self.damping @ vv) / veh.mass
-        f_internal = self.track.internal_force(u[self.track_slice], v[self.track_slice])
-        _track_acceleration(f_track, f_internal, self.track.mass, a[self.track_slice])
-        return a, c
 
     # ------------------------------------------------------------------ statics
     def static_equilibrium(self, n_iterations=30, relaxation=0.5):

@@ -129,17 +129,18 @@ def test_forces_at_25_us_match_the_explicit_scheme_at_a_quarter_of_its_step(inpu
     assert dynamic_error(diff_new, diff_reference) < 0.02
 
 
-def test_solver_takes_the_contact_state_it_is_given(inputs):
-    # the solver reuses the arrays of the last contact_state while the state's fields are theirs: a
-    # state computed earlier, or one with a field replaced, is stacked anew, bit for bit
+def test_stacked_contact_arrays_are_those_of_the_state_given(inputs):
+    # the general path of an acceleration (track stand-ins) reuses the stacked arrays of the last
+    # contact_state while the state's fields are theirs: a state computed earlier, or one with a
+    # field replaced, is stacked anew, bit for bit
     case, settings = case_at(200.0, 2.5e-5)
     system = build("damping", case, settings, **inputs).system
     u, v = system.static_equilibrium()[:2]
-    rng = np.random.default_rng(4)
-    r = 1e-4 * rng.standard_normal(system.n_dof)
     first = system.contact_state(0.0, u, v)
-    reference = system._creep_damping_solver(first, None)(r.copy(), 1e-5)
+    contact, creepage = (x.copy() for x in system._contact_arrays(first))
     system.contact_state(1e-3, u, v + 1e-2)  # a later state
-    np.testing.assert_array_equal(system._creep_damping_solver(first, None)(r.copy(), 1e-5), reference)
+    again = system._contact_arrays(first)
+    np.testing.assert_array_equal(again[0], contact)
+    np.testing.assert_array_equal(again[1], creepage)
     first.f22 = 2.0 * first.f22
-    assert not np.array_equal(system._creep_damping_solver(first, None)(r.copy(), 1e-5), reference)
+    assert not np.array_equal(system._contact_arrays(first)[0], contact)

@@ -126,6 +126,31 @@ def test_spooled_run_writes_the_samples_it_would_hold(inputs, tmp_path, monkeypa
     assert not (tmp_path / "bad.nc").exists()
 
 
+def test_compiled_acceleration_is_that_of_the_contact_state(inputs):
+    # On the modal track an acceleration runs in two compiled passes around the contact model; it
+    # must give the numbers of the general path (contact_state, contact_forces, the track's and
+    # the vehicle's forces) bit for bit, accelerations and creep-damping solve alike, at a
+    # perturbed state under white noise that differs between the rails
+    case, settings = short_case(200.0, 0.01)
+    case["excitation"] = {"type": "white_noise", "level": 1e-10, "max_frequency": 500.0, "seed": 3}
+    case["excitation"]["rails"] = "independent"
+    built = build("compiled", case, settings, **inputs)
+    system = built.system
+    rng = np.random.default_rng(7)
+    u = built.u0 * (1.0 + 0.05 * rng.standard_normal(built.u0.size)) + 1e-6 * rng.standard_normal(built.u0.size)
+    v = built.v0 + 1e-3 * rng.standard_normal(built.v0.size)
+    r = 1e-3 * rng.standard_normal(u.size)
+    results = []
+    for compiled in (True, False):
+        system._sampled_track = compiled
+        a, solve = system.acceleration_and_damping(0.0123, u, v)
+        results.append((a, solve(r.copy(), 3e-5)))
+    (a, solved), (a_general, solved_general) = results
+    np.testing.assert_array_equal(a, a_general)
+    np.testing.assert_array_equal(solved, solved_general)
+    assert np.abs(solved - r).max() > 1e-6 * np.abs(r).max()  # the solve does something
+
+
 def test_time_step_above_the_stability_bound_is_refused(inputs):
     # the highest track mode (4 modes per bay: 9.3 kHz) no longer bounds the step near 34 us: the
     # rail modes above omega dt = 1 take their stiffness implicitly (dynamics.integrate), and the
