@@ -133,6 +133,11 @@ class HarmonicIrregularity:
         """The irregularity and its slope at ``s`` (:func:`_harmonic_profile`)."""
         s = np.asarray(s, dtype=float)
         out = np.empty((2,) + s.shape)
+        self._profile_into(s, out)
+        return out[0], out[1]
+
+    def _profile_into(self, s, out):
+        """:meth:`_profile` into ``out`` (2, ...) of the shape of ``s``, contiguous."""
         _harmonic_profile(
             s.ravel(),
             self.amplitude,
@@ -142,7 +147,6 @@ class HarmonicIrregularity:
             self.shape == "cosine",
             out.reshape(2, -1),
         )
-        return out[0], out[1]
 
     def _zero(self, s):
         s = np.asarray(s, dtype=float)
@@ -160,9 +164,10 @@ class HarmonicIrregularity:
 
     def at_rails(self, s, right):
         """``(z, dz_ds, y, dy_ds)`` at distances ``s`` [m]; the rails are alike, ``right`` is unused."""
-        f, df = self._profile(s)
-        zero = np.zeros_like(f)
-        return (f, df, zero, zero) if self.direction == "vertical" else (zero, zero, f, df)
+        s = np.asarray(s, dtype=float)
+        out = np.zeros((4,) + s.shape)
+        self._profile_into(s, out[:2] if self.direction == "vertical" else out[2:])
+        return tuple(out)
 
 
 # --------------------------------------------------------------------------------------------

@@ -529,6 +529,15 @@ def _contact_loads(
         a_track[i] = (f - f_internal[i]) / track_mass[i]
 
 
+@numba.njit(cache=True)
+def _vehicle_accelerations(gravity, load, drive, K, uv, C, vv, mass, out):
+    """``out = (f_gravity + (f + f_drive) - K u - C v) / m`` (``drive`` empty: none), one pass."""
+    stiffness, damping = np.dot(K, uv), np.dot(C, vv)
+    for i in range(out.size):
+        f = load[i] + drive[i] if drive.size else load[i]
+        out[i] = (gravity[i] + f - stiffness[i] - damping[i]) / mass[i]
+
+
 @dataclass(frozen=True)
 class RailGeometry:
     """Placement of the rail profiles and of the wheels in the contact library's side frame.
@@ -552,10 +561,11 @@ class RailGeometry:
     head_height: float
 
 
-_Patches = namedtuple("_Patches", "contact creepage lever_y arm yaw position")
+_Patches = namedtuple("_Patches", "contact creepage lever_y arm yaw position sampling")
 """The patch arrays of an acceleration that the creep damping's solver needs: the contact fields
 (fields, wheels, patches), the creepages (3, wheels, patches), levers, arms, the wheels' yaw (8,)
-and track positions (8,)."""
+and track positions (8,), and the rail sampling there with the stiffness filter
+(:meth:`Track.point_sampling`), None where the solver is to ask for it."""
 
 
 @dataclass(slots=True)
@@ -785,6 +795,7 @@ class CoupledSystem:
         self.traction_coefficient = float(traction_coefficient)
         self.driving_torque = np.zeros(N_WHEELSETS)  # [N m] about +y, mu_t W_i r0 (static_equilibrium)
         self._drive = None  # its generalised force on the vehicle, None without traction
+        self._no_drive = np.zeros(0)
 
     def _set_out_of_roundness(self, wheels, initial_wheel_angle):
         angle = np.zeros(N_WHEELSETS) if initial_wheel_angle is None else np.asarray(initial_wheel_angle, float)
@@ -860,18 +871,27 @@ class CoupledSystem:
         g = self.geometry
         uv, ut = u[self.vehicle_slice], u[self.track_slice]
         vv, vt = v[self.vehicle_slice], v[self.track_slice]
-        disp = (self._TR @ uv).reshape(N_WHEELS, 6)
-        rate = (self._TR @ vv).reshape(N_WHEELS, 6)
-
         x = self.positions(t)
-        z_t, y_t, phi_t, zd_t, yd_t, phid_t = self.track.rail_state_at(x, self.side_index, ut, vt)
         z_irr, dz_irr, y_irr, _ = self.excitation.at_rails(x, self._right)  # vehicle frame
         z_seen, dz_seen = z_irr, dz_irr  # the rail as the wheel sees it: out-of-roundness added
         deviation, deviation_rate = self.radius_deviation(t, u, v)
         if self.out_of_roundness is not None:
             z_seen, dz_seen = z_irr + deviation, dz_irr + deviation_rate / self.speed
         pose = np.empty((6, N_WHEELS))
-        _contact_poses(SIDE_SIGN, disp, z_t, y_t, phi_t, z_seen, y_irr, self._geometry, pose)
+        if self._sampled_track:  # one compiled pass, as in _sampled_acceleration
+            disp, rate, rail = np.empty((N_WHEELS, 6)), np.empty((N_WHEELS, 6)), np.empty((6, N_WHEELS))
+            S, six_rows, rail_rows, amp = self.track.point_sampling(x, self.side_index)[:4]
+            rows, n = self._rail_entries, self.track.n_modes
+            _wheel_poses(
+                self._TR, uv, vv, ut[:rows].reshape(-1, n), vt[:rows].reshape(-1, n), six_rows, rail_rows, amp, S,
+                SIDE_SIGN, z_seen, y_irr, self._geometry, disp, rate, rail, pose,
+            )  # fmt: skip
+            z_t, y_t, phi_t, zd_t, yd_t, phid_t = rail
+        else:
+            disp = (self._TR @ uv).reshape(N_WHEELS, 6)
+            rate = (self._TR @ vv).reshape(N_WHEELS, 6)
+            z_t, y_t, phi_t, zd_t, yd_t, phid_t = self.track.rail_state_at(x, self.side_index, ut, vt)
+            _contact_poses(SIDE_SIGN, disp, z_t, y_t, phi_t, z_seen, y_irr, self._geometry, pose)
         pose[1] += vertical_offset
         contact = self.contact.evaluate_poses(pose, np.empty(0) if hertz_only else self._compliance)
         if self.out_of_roundness is not None:
@@ -957,10 +977,11 @@ class CoupledSystem:
     def _creep_damping_solver(self, patches, held):
         """``solve(r, s)`` of :meth:`acceleration_and_damping`: one call of the compiled
         :func:`_creep_damping_correction` with the patch arrays ``patches`` (:class:`_Patches`)."""
-        contact, creepage, lever_y, arm, yaw, position = patches
+        contact, creepage, lever_y, arm, yaw, position, sampling = patches
         inverse_mass = self.wheel_inverse_mass(held)
         if self.track.n_dof:  # the rail's inverse mass at the wheels, unit modal masses
-            sampling = self.track.point_sampling(position, self.side_index, self._filters[1])
+            if sampling is None:
+                sampling = self.track.point_sampling(position, self.side_index, self._filters[1])
             rows = self.track.slices["sleeper_vertical"].start  # the rail block's entries
         else:  # rigid track: the wheels alone
             sampling, rows = self._no_sampling, 0
@@ -1037,7 +1058,7 @@ class CoupledSystem:
         f_internal = self.track.internal_force(u[self.track_slice], v[self.track_slice])
         _track_acceleration(f_track, f_internal, self.track.mass, a[self.track_slice])
         contact, creepage = self._contact_arrays(c)
-        return a, _Patches(contact, creepage, c.lever_y, c.arm, c.wheel_rotation[:, 2], c.position)
+        return a, _Patches(contact, creepage, c.lever_y, c.arm, c.wheel_rotation[:, 2], c.position, None)
 
     def _sampled_acceleration(self, t, u, v):
         """:meth:`_acceleration` on the modal track: the steps of :meth:`contact_state` and
@@ -1047,7 +1068,8 @@ class CoupledSystem:
         uv, ut = u[self.vehicle_slice], u[self.track_slice]
         vv, vt = v[self.vehicle_slice], v[self.track_slice]
         x = self.positions(t)
-        S, six_rows, rail_rows, amp = track.point_sampling(x, self.side_index)[:4]
+        sampling = track.point_sampling(x, self.side_index, self._filters[1])
+        S, six_rows, rail_rows, amp = sampling[:4]
         z_irr, dz_irr, y_irr, _ = self.excitation.at_rails(x, self._right)
         if self.out_of_roundness is not None:
             deviation, deviation_rate = self.radius_deviation(t, u, v)
@@ -1074,7 +1096,7 @@ class CoupledSystem:
             track.mass, creepage, creep, arm, lever_y, force, moment, f_vehicle, w["rail_load"], a[self.track_slice],
         )  # fmt: skip
         self._vehicle_acceleration(uv, vv, v, f_vehicle, a)
-        return a, _Patches(contact, creepage, lever_y, arm, disp[:, 5], x)
+        return a, _Patches(contact, creepage, lever_y, arm, disp[:, 5], x, sampling)
 
     def _vehicle_acceleration(self, uv, vv, v, f_vehicle, a):
         """The vehicle's accelerations ``(f_gravity + f + f_drive - K u - (C + G) v) / m`` and the
@@ -1082,9 +1104,10 @@ class CoupledSystem:
         veh = self.vehicle
         if self.n_first_order:
             veh.maxwell_terms(vv, v[self.maxwell_slice], f_vehicle, a[self.maxwell_slice])
-        if self._drive is not None:
-            f_vehicle = f_vehicle + self._drive
-        a[self.vehicle_slice] = (veh.gravity + f_vehicle - veh.K @ uv - self.damping @ vv) / veh.mass
+        drive = self._no_drive if self._drive is None else self._drive
+        _vehicle_accelerations(
+            veh.gravity, f_vehicle, drive, veh.K, uv, self.damping, vv, veh.mass, a[self.vehicle_slice]
+        )
 
     # ------------------------------------------------------------------ statics
     def static_equilibrium(self, n_iterations=30, relaxation=0.5):

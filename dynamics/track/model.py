@@ -297,7 +297,6 @@ class Track:
         self._max_frequency = None
         self._sampling_key = None
         self._sampling = None
-        self._sampling_arrays = None
         self._weighted = None  # the last stiffness filter and its amplitudes (_weighted_amplitudes)
         self.origin = 0.0
 
@@ -540,57 +539,28 @@ class Track:
         Returns ``(S, six_rows, rail_rows)``: ``S = sin(beta_k x_p)`` (points, n_modes); per
         point the rows (w, v, phi of its side) among the six sampled rows, shape (3, points), and
         the same rows of the rail block of the state. The last ``(x, side)`` is kept and compared
-        by value, so the two calls of a time step (:meth:`rail_state_at`, then
-        :meth:`contact_load` at the same points) evaluate the sines once; the row indices are
-        kept while ``side`` stays the same.
+        by value (their bytes, shapes and the origin), so the calls of a time step at the same
+        points (:meth:`point_sampling`, :meth:`rail_state_at`, :meth:`contact_load`, an output
+        sample) evaluate the sines once; the row indices are kept while ``side`` stays the same.
         """
-        if self._same_arrays(x, side):
-            return self._sampling
-        arrays = (x, side) if type(x) is np.ndarray and type(side) is np.ndarray else None
-        x = np.atleast_1d(np.asarray(x, dtype=float))
+        x = np.asarray(x, dtype=float)
         side_array = np.asarray(side)
-        # keys by value: the bytes (and shape, type) of the positions and of the sides, the origin
-        x_key = (x.shape, x.tobytes(), self.origin)
-        side_key = (side_array.shape, side_array.dtype.str, side_array.tobytes())
-        key = self._sampling_key
-        same_side = key is not None and key[1] == side_key and key[0][0] == x.shape
-        if same_side and key[0] == x_key:
-            self._sampling_arrays = self._array_key(*arrays) if arrays else None
+        key = (x.shape, x.tobytes(), self.origin, side_array.shape, side_array.dtype.str, side_array.tobytes())
+        last = self._sampling_key
+        if key == last:
             return self._sampling
         sines = self._sines(x.ravel())
         if sines is None:
             lo, hi = self.origin, self.origin + self.length
             raise ValueError(f"Track: contact positions must lie in [{lo}, {hi}] m, got {x}")
-        if same_side:
+        if last is not None and last[0] == key[0] and last[3:] == key[3:]:
             rows = self._sampling[1:]
         else:
             six_rows = 2 * np.arange(3)[:, None] + self._side_index(side, x.size)[None, :]
             rows = (six_rows, self._sampled_rows[six_rows])
-        self._sampling_key = (x_key, side_key)
+        self._sampling_key = key
         self._sampling = (sines, *rows)
-        self._sampling_arrays = self._array_key(*arrays) if arrays else None
         return self._sampling
-
-    def _array_key(self, x, side):
-        """The quick key of :meth:`_same_arrays`: the argument arrays themselves, their shapes and
-        bytes, and the origin."""
-        return x, side, x.shape, side.shape, x.tobytes(), side.tobytes(), self.origin
-
-    def _same_arrays(self, x, side):
-        """Whether ``x`` and ``side`` are the arrays of the last sampling, unchanged (same objects,
-        shapes, bytes and origin): the test of a time step's repeated calls in about 1 us, before
-        the full key of :meth:`_sampled_shapes`."""
-        last = self._sampling_arrays
-        return (
-            last is not None
-            and x is last[0]
-            and side is last[1]
-            and x.shape == last[2]
-            and side.shape == last[3]
-            and self.origin == last[6]
-            and x.tobytes() == last[4]
-            and side.tobytes() == last[5]
-        )
 
     def _sines(self, x):
         """``sin(k theta_p)``, ``theta_p = pi (x_p - origin) / L``, k = 1 ... n_modes, (points,
