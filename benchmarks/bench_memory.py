@@ -20,17 +20,19 @@ algorithms must keep: the track's ``max_frequency`` and the static rail deflecti
 first wheel (``track``: 70 kN per wheel; ``case``: the static equilibrium). A child whose
 resident set exceeds ``--limit-gib`` is stopped and reported as above it. Then, once, the memory
 that ``run`` keeps per output sample (the slope of its traced peak over two short runs on the
-1 s section), extrapolated to the output of each duration. ``--run CASE SECONDS WINDOW DTYPE``
-builds and runs a whole case in a child (e.g. ``harmonic_v200 60 65 float32``: 60 s at 200 km/h on
-the 65 m window, float32 records, ``dynamics.output_dtype``) and prints its build and run wall
-time and peak resident set.
+1 s section), extrapolated to the output of each duration, for a run that keeps its samples in
+memory. ``--run CASE SECONDS WINDOW DTYPE`` builds and runs a whole case in a child (e.g.
+``harmonic_v200 60 65 float64``: 60 s at 200 km/h on the 65 m window, float64 records,
+``dynamics.output_dtype``), its samples written to a NetCDF file as the run goes (as the
+pipeline's runs do, ``dynamics.simulate.run``'s ``path``), and prints its build and run wall time
+and peak resident set.
 
-Measured (2 shared cores, load 2-4): the 1 s, 500 km/h build 271 MiB RSS on the 230 m section
-and 269 MiB on the 65 m window (the imports alone 187 MiB); 60 s at 200 km/h on the window
-(1114 shifts), float32 records, 25 us step: 511 MiB peak at the 4 kHz output (202 MiB of
-dataset), 383 MiB at 2 kHz (``dynamics.output_step`` 5e-4 s), 14-17 wall s per simulated s under
-that load; at 62.5 us with the out-of-roundness and contact-ellipse records: 536 MiB at 4 kHz (228
-MiB of dataset, 2.0 KiB traced per sample at the peak), 4.0 wall s per simulated s.
+Measured (2 shared cores): the 1 s, 500 km/h build 279 MiB RSS on the 230 m section and 280 MiB
+on the 65 m window (the imports alone 199 MiB); 60 s at 200 km/h on the window (1114 shifts),
+62.5 us step, 4 kHz output written as it goes: 332 MiB peak with float64 samples (454 MiB of
+samples, 295 MiB compressed on disk), 330 MiB with float32; 311 MiB for 15 s. Kept in memory
+they would add 2.0 KiB per sample at the peak (the samples and the dataset made of them): 536 MiB
+for the 60 s in float32.
 
 Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_memory.py [--durations 1 2 4] [--limit-gib 4]
 [--run harmonic_v200 60 65 float32]``

@@ -23,7 +23,8 @@ from dynamics.wheelset import ElasticWheelset, RigidWheelset
 
 OUTPUT_DTYPES = ("float64", "float32")
 """Precision of the recorded samples (``dynamics.output_dtype``, default float64): float32 halves
-the output's memory (about 1 KiB per sample instead of 2), to 7 digits."""
+their size (about 1 KiB per sample instead of 2; on disk, and in memory where a run keeps them),
+to 7 digits."""
 
 SPOOL_BLOCK = 4096
 """Samples [1] per block written by :class:`SpooledRecords` (about 1 s at 4 kHz), also the NetCDF

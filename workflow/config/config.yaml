@@ -66,7 +66,7 @@ dynamics:
   time_step: 6.25e-5
   lead_in: 0.2                # s integrated from static equilibrium and discarded from the output
   output_step: 2.5e-4         # s between stored samples (4 kHz)
-  output_dtype: float64       # precision of the stored samples; float32 halves the output's memory (long runs)
+  output_dtype: float64       # precision of the stored samples; float32 halves their size (7 digits)
   end_margin: 20.0            # m of track before the last and after the first wheelset (no end reflections)
   track_length: null          # m; null: the shortest section for the run (speed x time + vehicle + margins)
   # m; a section of this length moving with the vehicle by track_window_shift (whole sleeper bays),

@@ -86,7 +86,7 @@ properties:
                       description: "wheel/rail contact of the time loop (dynamics.simulate.CONTACT_MODELS)"}
       output_step: {type: number, exclusiveMinimum: 0}
       output_dtype: {enum: [float64, float32], default: float64,
-                     description: "precision of the recorded samples (dynamics.simulate.OUTPUT_DTYPES); float32 halves the output's memory"}
+                     description: "precision of the recorded samples (dynamics.output.OUTPUT_DTYPES); float32 halves their size"}
       end_margin: {type: number, exclusiveMinimum: 0}
       track_modes_per_bay: {type: integer, minimum: 1}
       timoshenko_branches: {enum: [both, lower]}
