@@ -499,23 +499,9 @@ def _contact_loads(
     n_modes, zeroed here) and the track's accelerations ``(f_rail - f_internal) / m`` into
     ``a_track``."""
     _patch_loads(
-        side,
-        disp,
-        rate,
-        contact,
-        rail[3:],
-        vertical_slope,
-        speed,
-        nominal_radius,
-        head_height,
-        spin_moment,
-        creepage,
-        creep,
-        arm,
-        lever_y,
-        force,
-        moment,
-    )
+        side, disp, rate, contact, rail[3:], vertical_slope, speed, nominal_radius, head_height, spin_moment,
+        creepage, creep, arm, lever_y, force, moment,
+    )  # fmt: skip
     n_wheels = side.size
     wheel_load, rail_load = np.empty((n_wheels, 6)), np.empty((3, n_wheels))
     _wheel_loads(force, moment, arm, lever_y, head_height, wheel_load, rail_load)
