@@ -489,15 +489,13 @@ def _contact_loads(
     force,
     moment,
     f_vehicle,
-    f_rail,
     a_track,
 ):
     """The second half, one compiled pass: creepages, creep forces and patch loads
     (:func:`_patch_loads`, the rail velocities ``rail[3:]``), the wheels' loads summed
     (:func:`_wheel_loads`), their generalised force on the vehicle ``TR^T`` into ``f_vehicle``,
-    on the rail modes (:func:`~dynamics.track.kernels.load_rails`) into ``f_rail`` (rail rows,
-    n_modes, zeroed here) and the track's accelerations ``(f_rail - f_internal) / m`` into
-    ``a_track``."""
+    on the rail modes (:func:`~dynamics.track.kernels.load_rails`, the rows of ``rail_rows``) and
+    the track's accelerations ``(f_rail - f_internal) / m`` into ``a_track``."""
     _patch_loads(
         side, disp, rate, contact, rail[3:], vertical_slope, speed, nominal_radius, head_height, spin_moment,
         creepage, creep, arm, lever_y, force, moment,
@@ -506,7 +504,7 @@ def _contact_loads(
     wheel_load, rail_load = np.empty((n_wheels, 6)), np.empty((3, n_wheels))
     _wheel_loads(force, moment, arm, lever_y, head_height, wheel_load, rail_load)
     f_vehicle[:] = np.dot(wheel_load.reshape(-1), TR)
-    f_rail[:] = 0.0
+    f_rail = np.zeros((rail_rows.max() + 1, S.shape[1]))
     load_rails(rail_load, six_rows, rail_rows, amp, S, f_rail)
     n_rail = f_rail.size
     flat = f_rail.reshape(-1)
@@ -755,8 +753,7 @@ class CoupledSystem:
         self._compliance = np.empty(0) if compliance is None else np.full(N_WHEELS, float(compliance))
         self.wheelset_lateral_dofs = [vehicle.dof(f"wheelset_{i + 1}.lateral") for i in range(N_WHEELSETS)]
         self.spin_dofs = [vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)]
-        self._inverse_mass, self._inverse_mass_key = None, None  # of wheel_inverse_mass
-        self._stepped_mass = None  # the vehicle masses of that inverse mass (_vehicle_mass)
+        self._inverse_mass = None  # (held key, inverse mass, masses) of _stepped_inverse_mass
         # the empty sampling of a rigid track for _creep_damping_correction
         empty, rows = np.empty((0, 0)), np.empty((3, 0), dtype=np.int64)
         self._no_sampling = (empty, rows, rows, empty, empty, empty)
@@ -766,15 +763,9 @@ class CoupledSystem:
         self._stacked = None, None, ()
         stacked = (*_FIELDS, "creepage_longitudinal", "creepage_lateral", "creepage_spin")
         self._stacked_fields = operator.attrgetter(*stacked)
-        # the modal track's sampled rails: the compiled path of _acceleration and its work arrays
+        # the modal track's sampled rails (the compiled path of _acceleration) and its rail block
         self._sampled_track = hasattr(track, "point_sampling")
-        if self._sampled_track:
-            self._rail_entries = track.slices["sleeper_vertical"].start
-            self._work = {
-                "rail": np.empty((6, N_WHEELS)),
-                "pose": np.empty((6, N_WHEELS)),
-                "rail_load": np.empty((self._rail_entries // max(track.n_modes, 1), track.n_modes)),
-            }
+        self._rail_entries = track.slices["sleeper_vertical"].start if self._sampled_track else 0
         self._set_out_of_roundness(out_of_roundness, initial_wheel_angle)
         if not np.isfinite(traction_coefficient):
             raise ValueError(f"traction_coefficient: expected a finite number, got {traction_coefficient!r}")
@@ -820,7 +811,7 @@ class CoupledSystem:
             self._filters = None, None
         else:
             self._filters = self.stiffness_filter[self.vehicle_slice], self.stiffness_filter[self.track_slice]
-        self._inverse_mass, self._inverse_mass_key = None, None
+        self._inverse_mass = None
 
     # ------------------------------------------------------------------ kinematics
     def positions(self, t):
@@ -848,13 +839,15 @@ class CoupledSystem:
         spin = self.speed / self.geometry.nominal_radius + v[self.spin_dofs]
         return deviation, spin[ws] * slope
 
-    def contact_state(self, t, u, v, vertical_offset=0.0, hertz_only=False):
-        """All contact quantities of the eight wheels at state ``(u, v)``, a :class:`ContactState`.
-
-        ``vertical_offset`` [m] raises each wheel above its state and ``hertz_only`` drops the
-        series compliance (both for the static solution only).
-        """
-        g = self.geometry
+    def _posed_contact(self, t, u, v, vertical_offset=0.0, hertz_only=False):
+        """What an acceleration and a contact state share: the wheels' positions, the irregularity
+        under them (the out-of-roundness added), the wheels' displacements and rates, the rail axis
+        state at the wheels, the poses and the contact model's patches; on the modal track through
+        :func:`_wheel_poses`. Returns ``(x, sampling, disp, rate, rail, z_irr, dz_seen, deviation,
+        contact)``: ``sampling`` that of :meth:`Track.point_sampling` with the stiffness filter
+        (None on a track stand-in), ``rail`` (6, wheels) the rail axis' ``z, y, phi`` and their
+        rates, ``dz_seen`` the slope of the rail as the wheel sees it. Arguments as
+        :meth:`contact_state`."""
         uv, ut = u[self.vehicle_slice], u[self.track_slice]
         vv, vt = v[self.vehicle_slice], v[self.track_slice]
         x = self.positions(t)
@@ -864,35 +857,46 @@ class CoupledSystem:
         if self.out_of_roundness is not None:
             z_seen, dz_seen = z_irr + deviation, dz_irr + deviation_rate / self.speed
         pose = np.empty((6, N_WHEELS))
-        if self._sampled_track:  # one compiled pass, as in _sampled_acceleration
+        if self._sampled_track:
+            sampling = self.track.point_sampling(x, self.side_index, self._filters[1])
+            S, six_rows, rail_rows, amp = sampling[:4]
             disp, rate, rail = np.empty((N_WHEELS, 6)), np.empty((N_WHEELS, 6)), np.empty((6, N_WHEELS))
-            S, six_rows, rail_rows, amp = self.track.point_sampling(x, self.side_index)[:4]
             rows, n = self._rail_entries, self.track.n_modes
             _wheel_poses(
                 self._TR, uv, vv, ut[:rows].reshape(-1, n), vt[:rows].reshape(-1, n), six_rows, rail_rows, amp, S,
                 SIDE_SIGN, z_seen, y_irr, self._geometry, disp, rate, rail, pose,
             )  # fmt: skip
-            z_t, y_t, phi_t, zd_t, yd_t, phid_t = rail
         else:
+            sampling = None
             disp = (self._TR @ uv).reshape(N_WHEELS, 6)
             rate = (self._TR @ vv).reshape(N_WHEELS, 6)
-            z_t, y_t, phi_t, zd_t, yd_t, phid_t = self.track.rail_state_at(x, self.side_index, ut, vt)
-            _contact_poses(SIDE_SIGN, disp, z_t, y_t, phi_t, z_seen, y_irr, self._geometry, pose)
+            rail = np.array(self.track.rail_state_at(x, self.side_index, ut, vt)).reshape(6, N_WHEELS)
+            _contact_poses(SIDE_SIGN, disp, rail[0], rail[1], rail[2], z_seen, y_irr, self._geometry, pose)
         pose[1] += vertical_offset
         contact = self.contact.evaluate_poses(pose, np.empty(0) if hertz_only else self._compliance)
         if self.out_of_roundness is not None:
             contact[_RADIUS] += deviation[:, None]
+        return x, sampling, disp, rate, rail, z_irr, dz_seen, deviation, contact
 
+    def contact_state(self, t, u, v, vertical_offset=0.0, hertz_only=False):
+        """All contact quantities of the eight wheels at state ``(u, v)``, a :class:`ContactState`.
+
+        ``vertical_offset`` [m] raises each wheel above its state and ``hertz_only`` drops the
+        series compliance (both for the static solution only).
+        """
+        g = self.geometry
+        x, _, disp, rate, rail, z_irr, dz_seen, deviation, contact = self._posed_contact(
+            t, u, v, vertical_offset, hertz_only
+        )
         P = self.n_patches
         creepage, creep, lever_y = np.empty((3, N_WHEELS, P)), np.empty((3, N_WHEELS, P)), np.empty((N_WHEELS, P))
         arm, force, moment = np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3))
-        rail_velocity = np.array([zd_t, yd_t, phid_t])
         _patch_loads(
             SIDE_SIGN,
             disp,
             rate,
             contact,
-            rail_velocity,
+            rail[3:],
             dz_seen,
             self.speed,
             g.nominal_radius,
@@ -920,9 +924,9 @@ class CoupledSystem:
             creep_force_longitudinal=creep[0],
             creep_force_lateral=creep[1],
             spin_moment=creep[2],
-            rail_vertical=z_t,
-            rail_lateral=y_t,
-            rail_roll=phi_t,
+            rail_vertical=rail[0],
+            rail_lateral=rail[1],
+            rail_roll=rail[2],
             lever_y=lever_y,
             wheel_displacement=disp[:, :3],
             wheel_rotation=disp[:, 3:],
@@ -964,13 +968,13 @@ class CoupledSystem:
         """``solve(r, s)`` of :meth:`acceleration_and_damping`: one call of the compiled
         :func:`_creep_damping_correction` with the patch arrays ``patches`` (:class:`_Patches`)."""
         contact, creepage, lever_y, arm, yaw, position, sampling = patches
-        inverse_mass = self.wheel_inverse_mass(held)
+        inverse_mass, stepped_mass = self._stepped_inverse_mass(held)
+        rows = self._rail_entries  # the rail block's entries, none on a rigid track
         if self.track.n_dof:  # the rail's inverse mass at the wheels, unit modal masses
             if sampling is None:
                 sampling = self.track.point_sampling(position, self.side_index, self._filters[1])
-            rows = self.track.slices["sleeper_vertical"].start  # the rail block's entries
         else:  # rigid track: the wheels alone
-            sampling, rows = self._no_sampling, 0
+            sampling = self._no_sampling
 
         def solve(r, s):
             rt = r[self.track_slice]
@@ -986,7 +990,7 @@ class CoupledSystem:
                 self.geometry.head_height,
                 inverse_mass,
                 self._TR,
-                self._stepped_mass,
+                stepped_mass,
                 sampling,
                 s,
                 r[self.vehicle_slice],
@@ -1020,15 +1024,18 @@ class CoupledSystem:
 
     def wheel_inverse_mass(self, held=None):
         """``T M^-1 T^T`` of the wheels' ``(d, theta)`` (8, 6, 8, 6), ``held`` DOFs infinitely
-        heavy, ``D M^-1`` with a stiffness filter; constant, kept for the last ``held`` with the
-        masses it used (``_stepped_mass``)."""
+        heavy, ``D M^-1`` with a stiffness filter; constant, kept for the last ``held``."""
+        return self._stepped_inverse_mass(held)[0]
+
+    def _stepped_inverse_mass(self, held):
+        """:meth:`wheel_inverse_mass` and the vehicle masses it used (:meth:`_vehicle_mass`, the
+        masses the integrator steps), kept together for the last ``held``."""
         key = None if held is None else np.asarray(held, dtype=int).tobytes()
-        if self._inverse_mass is None or self._inverse_mass_key != key:
-            self._stepped_mass = self._vehicle_mass(held)
-            TR = self._TR / np.sqrt(self._stepped_mass)
-            self._inverse_mass = (TR @ TR.T).reshape(N_WHEELS, 6, N_WHEELS, 6)
-            self._inverse_mass_key = key
-        return self._inverse_mass
+        if self._inverse_mass is None or self._inverse_mass[0] != key:
+            mass = self._vehicle_mass(held)
+            TR = self._TR / np.sqrt(mass)
+            self._inverse_mass = key, (TR @ TR.T).reshape(N_WHEELS, 6, N_WHEELS, 6), mass
+        return self._inverse_mass[1:]
 
     def _acceleration(self, t, u, v):
         """:meth:`acceleration` and the arrays of its contact patches (:class:`_Patches`): on the
@@ -1048,38 +1055,22 @@ class CoupledSystem:
 
     def _sampled_acceleration(self, t, u, v):
         """:meth:`_acceleration` on the modal track: the steps of :meth:`contact_state` and
-        :meth:`contact_forces` in :func:`_wheel_poses`, the contact model's ``evaluate_poses`` and
-        :func:`_contact_loads` (the same numbers, fewer calls)."""
-        track, w = self.track, self._work
-        uv, ut = u[self.vehicle_slice], u[self.track_slice]
-        vv, vt = v[self.vehicle_slice], v[self.track_slice]
-        x = self.positions(t)
-        sampling = track.point_sampling(x, self.side_index, self._filters[1])
+        :meth:`contact_forces` in :meth:`_posed_contact` and :func:`_contact_loads` (the same
+        numbers, fewer calls)."""
+        track = self.track
+        x, sampling, disp, rate, rail, _, dz_seen, _, contact = self._posed_contact(t, u, v)
         S, six_rows, rail_rows, amp = sampling[:4]
-        z_irr, dz_irr, y_irr, _ = self.excitation.at_rails(x, self._right)
-        if self.out_of_roundness is not None:
-            deviation, deviation_rate = self.radius_deviation(t, u, v)
-            z_irr, dz_irr = z_irr + deviation, dz_irr + deviation_rate / self.speed
-        rows = self._rail_entries
-        ru, rv = ut[:rows].reshape(-1, track.n_modes), vt[:rows].reshape(-1, track.n_modes)
-        disp, rate, rail, pose = np.empty((N_WHEELS, 6)), np.empty((N_WHEELS, 6)), w["rail"], w["pose"]
-        _wheel_poses(
-            self._TR, uv, vv, ru, rv, six_rows, rail_rows, amp, S, SIDE_SIGN, z_irr, y_irr, self._geometry, disp,
-            rate, rail, pose,
-        )  # fmt: skip
-        contact = self.contact.evaluate_poses(pose, self._compliance)
-        if self.out_of_roundness is not None:
-            contact[_RADIUS] += deviation[:, None]
-        f_internal = track.internal_force(ut, vt)
+        uv, vv = u[self.vehicle_slice], v[self.vehicle_slice]
+        f_internal = track.internal_force(u[self.track_slice], v[self.track_slice])
         P = self.n_patches
         creepage, creep, lever_y = np.empty((3, N_WHEELS, P)), np.empty((3, N_WHEELS, P)), np.empty((N_WHEELS, P))
         arm, force, moment = np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3))
         a = np.empty(self.n_dof)
         f_vehicle = np.empty(self.n_vehicle)
         _contact_loads(
-            SIDE_SIGN, disp, rate, contact, rail, dz_irr, self.speed, self.geometry.nominal_radius,
+            SIDE_SIGN, disp, rate, contact, rail, dz_seen, self.speed, self.geometry.nominal_radius,
             self.geometry.head_height, self.contact.spin_moment, self._TR, six_rows, rail_rows, amp, S, f_internal,
-            track.mass, creepage, creep, arm, lever_y, force, moment, f_vehicle, w["rail_load"], a[self.track_slice],
+            track.mass, creepage, creep, arm, lever_y, force, moment, f_vehicle, a[self.track_slice],
         )  # fmt: skip
         self._vehicle_acceleration(uv, vv, v, f_vehicle, a)
         return a, _Patches(contact, creepage, lever_y, arm, disp[:, 5], x, sampling)
