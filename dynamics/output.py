@@ -32,8 +32,8 @@ chunk length along time."""
 
 CHUNK_CACHE_CHUNKS = 2
 """Chunks [1] of each variable that the NetCDF library may cache while a run writes them (the
-block being appended and the one before): the default cache (16 MiB per variable) would hold the
-chunks written so far, up to about 0.6 GiB over a run's 40 variables."""
+block being appended and the one before): with its default cache (64 MiB per variable) the chunks
+written so far stayed in memory, 764 MiB at the end of a 60 s run at 4 kHz."""
 
 COMPRESSION = {"zlib": True, "complevel": 4, "shuffle": True}
 """Lossless compression of the numeric variables of a spooled run (that of the pipeline's files)."""
@@ -130,7 +130,7 @@ class SpooledRecords(Records):
                     encoding[name]["chunksizes"] = (self.capacity,) + var.shape[1:]
             ds.to_netcdf(self.path, engine="netcdf4", unlimited_dims=["time"], encoding=encoding)
             self.file = netCDF4.Dataset(self.path, "a")
-            for name, var in ds.variables.items():  # the library's cache would keep 16 MiB of each
+            for name, var in ds.variables.items():  # CHUNK_CACHE_CHUNKS chunks, not the default 64 MiB
                 if "time" in var.dims:
                     self.file[name].set_var_chunk_cache(size=CHUNK_CACHE_CHUNKS * var[:1].nbytes * self.capacity)
         else:

@@ -124,11 +124,29 @@ def damper_force(velocity, damping, blowoff_force, blowoff_damping):
 
 
 def damper_velocity(force, damping, blowoff_force, blowoff_damping):
-    """Stroke rate [m s-1] at which :func:`damper_force` gives ``force`` [N] (its inverse)."""
-    F = np.asarray(force, dtype=float)
-    v0 = blowoff_force / damping
-    beyond = np.sign(F) * (v0 + (np.abs(F) - blowoff_force) / blowoff_damping)
-    return np.where(np.abs(F) <= blowoff_force, F / damping, beyond)
+    """Stroke rate [m s-1] at which :func:`damper_force` gives ``force`` [N] (its inverse), of
+    arrays that broadcast (:func:`_stroke_rate` of each)."""
+    values = (force, damping, blowoff_force, blowoff_damping)
+    arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in values))
+    out = np.empty(arrays[0].shape)
+    _stroke_rates(*(np.ravel(a) for a in arrays), out.reshape(-1))
+    return out
+
+
+@numba.njit(cache=True)
+def _stroke_rate(F, c, F0, c2):
+    """Stroke rate of one damper under force ``F``: ``F / c`` up to the blow-off force ``F0``, beyond
+    it ``sign(F) (F0 / c + (|F| - F0) / c2)``."""
+    if abs(F) <= F0:
+        return F / c
+    return np.sign(F) * (F0 / c + (abs(F) - F0) / c2)
+
+
+@numba.njit(cache=True)
+def _stroke_rates(F, c, F0, c2, out):
+    """:func:`_stroke_rate` of each element into ``out``."""
+    for i in range(out.size):
+        out[i] = _stroke_rate(F[i], c[i], F0[i], c2[i])
 
 
 @numba.njit(cache=True)
@@ -138,11 +156,7 @@ def _maxwell_terms(G, series_stiffness, damping, blowoff_force, blowoff_damping,
     (:meth:`Vehicle.maxwell_rates`, :func:`damper_velocity`)."""
     for m in range(G.shape[0]):
         F = series_stiffness[m] * deflection[m]
-        c, F0 = damping[m], blowoff_force[m]
-        if abs(F) <= F0:
-            stroke = F / c
-        else:
-            stroke = np.sign(F) * (F0 / c + (abs(F) - F0) / blowoff_damping[m])
+        stroke = _stroke_rate(F, damping[m], blowoff_force[m], blowoff_damping[m])
         value = 0.0
         for i in range(G.shape[1]):
             value += G[m, i] * velocity[i]
