@@ -7,7 +7,7 @@ ellipse (``dynamics.contact.normal``) and Kalker/Shen-Hedrick-Elkins creep force
 :class:`dynamics.contact.model.WheelRailContact` (requirement: at most 50 us for
 ``evaluate`` + ``creep_forces`` of the eight contacts), with its largest deviation from the
 general modules at the benchmark poses; and the multi-point model
-:class:`dynamics.contact.multipoint.MultiPointContact`, searched online (target: about 40 us
+:class:`dynamics.contact.multipoint.MultiPointContact`, searched online on new poses at every call (target: about 40 us
 for the eight contacts, three patch slots each).  Prints the cost per evaluation (median and
 fastest block of 200 calls: the median includes interference from other processes) and the
 machine.
@@ -15,6 +15,7 @@ machine.
 Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_contact.py``
 """
 
+import itertools
 import os
 import platform
 import time
@@ -117,8 +118,12 @@ def main():
 
     patch_creepages = [np.repeat(x[:, None], multipoint.max_patches, axis=1) for x in (xi_x, xi_y, spin)]
 
+    # new lateral positions on every call: the multi-point model returns the patches of the last
+    # poses again without a search
+    shifted = itertools.cycle(wheel_y + rng.uniform(-1e-5, 1e-5, (199, n)))
+
     def multi():
-        state = multipoint.evaluate(wheel_y, wheel_z, wheel_roll, *rail_pose)
+        state = multipoint.evaluate(next(shifted), wheel_z, wheel_roll, *rail_pose)
         return state, multipoint.creep_forces(state, *patch_creepages)  # creepages per patch
 
     start = time.perf_counter()

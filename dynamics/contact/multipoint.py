@@ -21,9 +21,15 @@ and its slope on a wheel grid every 0.75 mm over the part of the wheel that can 
 rail in the ranges. A minimum or maximum lies in each cell where the slope changes sign, a
 minimum at an end of the rail where the gap rises inwards; a cell whose ends slope alike but
 whose cubic (gaps and slopes at the ends) has two stationary points inside is sampled every
-0.1 mm for a dip narrower than the cell. Each extremum is refined as in
+0.1 mm for a dip narrower than the cell. Each extremum is the root of the gap's slope in its
+bracket (the slope of the interpolated gap, its derivative from the curvature columns), found
+by Newton's method safeguarded by bisection to 1e-12 m; where the tables' slopes do not change
+sign across the bracket (a minimum at an end of the rail) it is refined as in
 :func:`dynamics.contact.geometry.wheel_rail_contacts`: samples every 0.1 mm in its bracket,
-then five successive parabolic steps from the best one. The minima are merged by its rule (a
+then five successive parabolic steps from the best one. The roots lie within 4.5e-11 m of the
+splines' own (99 % within 2.1e-12 m; the parabolic steps 2.7e-10 m, 99 % 9.9e-11 m), after
+five to seven slope evaluations instead of 23 gap samples. The minima are merged by the
+reference's rule (a
 minimum whose barrier, the largest gap between it and a deeper neighbouring minimum, exceeds
 it by less than the merge tolerance is dropped), the ``max_patches`` deepest become the
 patches, ordered by their position on the wheel, and the largest maximum between two of them
@@ -76,8 +82,9 @@ is the law of :class:`~dynamics.contact.model.WheelRailContact`.
 Accuracy against the spline-exact search of every minimum with Hertz from the general modules
 (``tests/dynamics/contact/test_multipoint.py``; S1002 on UIC60, 1000 random poses over
 eta0 +- 10 mm, +- 3 mrad, the deepest point 20-100 um into the rail): total normal force
-within 8e-10 (median), 2.6e-8 (99 %), 4.4e-5 (largest), loaded patches alike. Cost:
-``evaluate`` and ``creep_forces`` of eight wheels about 33 us on one core
+within 7.4e-10 (median), 1.2e-7 (99 %), 4.4e-5 (largest), loaded patches alike; the
+reference's own parabolic steps lie up to 2.7e-10 m from the splines' stationary points. Cost:
+``evaluate`` and ``creep_forces`` of eight wheels about 30 us on one core on new poses
 (``benchmarks/bench_contact.py``), three quarters of it the kernel.
 
 References
@@ -106,6 +113,8 @@ _HERTZ_SPACING = 1.0e-3  # ln k spacing of the tabulated Hertz factors
 _KALKER_LOG_SPACING = 1.0e-3  # ln(a/b) spacing of the tabulated asymptotes
 _KALKER_ROWS = np.linspace(0.1, 1.9, 19)  # Kalker's table coordinate of its rows (creep module)
 _REFINEMENTS = 5  # parabolic steps, brackets h ... h / 4**4, as the reference search
+_STATIONARY_TOLERANCE = 1.0e-12  # [m] last Newton step on the gap's slope
+_STATIONARY_ITERATIONS = 30  # Newton/bisection steps before the sampled refinement takes over
 _NEWTON_TOLERANCE = 1.0e-12  # relative, total vertical load under a series compliance
 _EDGE_TOLERANCE = 1.0e-9  # relative to the range, rounding accepted at the range edges
 _EMPTY = np.empty(0)
@@ -252,6 +261,58 @@ def _refine(k, sign, lower, upper, eta, zeta, cos_roll, sin_roll):
         s = min(max(s + min(max(step, -h), h), lower), upper)
         h *= 0.25
     return s
+
+
+@numba.njit(cache=True, inline="always")
+def _gap_slopes(k, s, eta, cos_roll, sin_roll):
+    """Slope and second derivative [m-1] of the gap of :func:`_gap` at wheel point ``s`` [m]:
+    ``g' = sin + cos h' - z'(u) u'`` with ``u' = cos - sin h'`` (h', z' the derivatives of the
+    interpolants of :func:`_gap`) and ``g'' = cos h'' - z''(u) u'^2 + sin z'(u) h''`` (h'', z''
+    interpolated from the curvature columns); NaN where no rail lies under the point."""
+    xw = (s - k.wheel_origin) * k.wheel_scale
+    xw = min(max(xw, 0.0), k.wheel.shape[0] - 1.0)
+    height, slope_w = _hermite_and_slope(k.wheel, xw)
+    slope_w *= k.wheel_scale
+    u = eta + cos_roll * s - sin_roll * (height - k.nominal_radius)
+    x = (u - k.rail_origin) * k.rail_scale
+    if not 0.0 <= x <= k.rail.shape[0] - 1.0:
+        return np.nan, np.nan
+    _, slope_r = _hermite_and_slope(k.rail, x)
+    slope_r *= k.rail_scale
+    curv_w, curv_r = _hermite(k.wheel, 4, xw), _hermite(k.rail, 4, x)
+    du = cos_roll - sin_roll * slope_w
+    slope = sin_roll + cos_roll * slope_w - slope_r * du
+    return slope, cos_roll * curv_w - curv_r * du * du + sin_roll * slope_r * curv_w
+
+
+@numba.njit(cache=True)
+def _stationary(k, sign, lower, upper, eta, cos_roll, sin_roll):
+    """The minimum (sign +1) or maximum (sign -1) of the gap in ``[lower, upper]`` [m] as the root of
+    its slope (:func:`_gap_slopes`), where the slope changes sign across the bracket as it should
+    (``sign g'`` negative at ``lower``, positive at ``upper``): Newton's method, a bisection where
+    a step leaves the bracket that the iterates narrow, to ``_STATIONARY_TOLERANCE``
+    (Press et al. 2007, Numerical Recipes, section 9.4, ``rtsafe``). NaN where the slopes do not
+    bracket the extremum or the iteration does not converge (the caller samples instead)."""
+    d_lower, _ = _gap_slopes(k, lower, eta, cos_roll, sin_roll)
+    d_upper, _ = _gap_slopes(k, upper, eta, cos_roll, sin_roll)
+    if not (sign * d_lower < 0.0 < sign * d_upper):  # NaN included
+        return np.nan
+    s = lower - d_lower * (upper - lower) / (d_upper - d_lower)  # regula falsi start
+    for _ in range(_STATIONARY_ITERATIONS):
+        d, dd = _gap_slopes(k, s, eta, cos_roll, sin_roll)
+        if not np.isfinite(d):
+            return np.nan
+        if sign * d < 0.0:
+            lower = s
+        else:
+            upper = s
+        new = s - d / dd
+        if not lower < new < upper:  # NaN included
+            new = 0.5 * (lower + upper)
+        if abs(new - s) <= _STATIONARY_TOLERANCE:
+            return new
+        s = new
+    return np.nan
 
 
 @numba.njit(cache=True)
@@ -540,7 +601,9 @@ def _evaluate_patches(pose, compliance, data, work, iwork, out):
             return c
         for j in range(count):
             sign = 1.0 if j % 2 == 0 else -1.0
-            s = _refine(k, sign, bracket[j, 0], bracket[j, 1], eta, zeta, cp, sp)
+            s = _stationary(k, sign, bracket[j, 0], bracket[j, 1], eta, cp, sp)
+            if not np.isfinite(s):  # a minimum at the rail's end, or no sign change of the slope
+                s = _refine(k, sign, bracket[j, 0], bracket[j, 1], eta, zeta, cp, sp)
             where[j], value[j] = s, _gap(k, s, eta, zeta, cp, sp)
         n = _kept_minima(value, count, k.merge_tolerance, kept)
         for m in range(n):

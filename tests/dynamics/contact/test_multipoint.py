@@ -8,6 +8,7 @@ passes from one part of the wheel to another.
 
 import numpy as np
 import pytest
+import scipy.optimize
 import yaml
 
 from dynamics.contact import creep, normal
@@ -128,7 +129,9 @@ def test_random_poses_agree_with_the_exact_search(setup, contact):
     # 1000 poses over eta0 +- 10 mm, +- 3 mrad relative roll, a displaced and rolled rail, the
     # deepest point 20-100 um into the rail; reference: the spline-exact search of every minimum
     # with Hertz from the general modules. Measured: relative error of the total normal force
-    # median 8e-10, 99 % 2.6e-8, largest 4.4e-5 (acceptance: 1 % at 99 % of the poses, none
+    # median 7.4e-10, 99 % 1.2e-7, largest 4.4e-5, the 99 % mostly the reference's own position
+    # error (test_patches_lie_at_the_stationary_points_of_the_spline_gap) at poses where the
+    # curvature changes fast along the wheel (acceptance: 1 % at 99 % of the poses, none
     # above 5 %); the largest at a pose where a dip a fraction of a micrometre deep has just
     # formed at the flange, which the search sees a little differently. Loaded-patch counts
     # (patches carrying more than 1 % of the load) agree at every pose.
@@ -161,6 +164,43 @@ def test_random_poses_agree_with_the_exact_search(setup, contact):
     np.testing.assert_allclose(mine[loaded], want[loaded], rtol=1e-3)
 
 
+def _gap_slope(wheel, rail, r0, rel_y, rel_roll):
+    """The slope of the splines' gap of a wheel at ``rel_y``, ``rel_roll`` relative to its rail,
+    ``g'(s) = sin + cos h' - z_r'(u) (cos - sin h')`` with ``u = rel_y + cos s - sin (h - r0)``."""
+    c, sn = np.cos(rel_roll), np.sin(rel_roll)
+
+    def slope(y):
+        h = wheel.slope(y)
+        return sn + c * h - rail.slope(rel_y + c * y - sn * (wheel.height(y) - r0)) * (c - sn * h)
+
+    return slope
+
+
+def test_patches_lie_at_the_stationary_points_of_the_spline_gap(setup, contact):
+    # the loaded patches' wheel points against the roots of the slope of the splines' gap, by
+    # Brent's method to 1e-16 m. Measured: largest distance 4.5e-11 m, 99 % 2.1e-12 m (the
+    # sampled parabolic refinement of the reference search: 2.7e-10 m, 99 % 9.9e-11 m)
+    s = setup
+    rng = np.random.default_rng(7)
+    n = 300
+    eta, roll = s["eta0"] + rng.uniform(-0.010, 0.010, n), rng.uniform(-0.003, 0.003, n)
+    rail_pose = rng.uniform(-2e-3, 2e-3, n), rng.uniform(-1e-3, 1e-3, n), rng.uniform(-3e-3, 3e-3, n)
+    placed = _placed(s, eta, roll, rng.uniform(20e-6, 100e-6, n), rail_pose)
+    pose = [np.broadcast_to(np.asarray(p, float), (n,)) for p in placed]
+    state = contact.evaluate(*pose)
+    load = state["normal_force"]
+    distance = []
+    for i, m in zip(*np.nonzero(load > 0.01 * load.sum(-1, keepdims=True))):
+        c, sn = np.cos(pose[5][i]), np.sin(pose[5][i])
+        rel_y = (pose[0][i] - pose[3][i]) * c + (pose[1][i] - pose[4][i]) * sn
+        slope = _gap_slope(s["wheel"], s["rail"], s["r0"], rel_y, pose[2][i] - pose[5][i])
+        found = state["wheel_contact_y"][i, m]
+        distance.append(abs(found - scipy.optimize.brentq(slope, found - 3e-6, found + 3e-6, xtol=1e-16)))
+    distance = np.array(distance)
+    assert distance.size > 250
+    assert distance.max() < 1e-10 and np.quantile(distance, 0.99) < 1e-11, (distance.max(), np.quantile(distance, 0.99))
+
+
 @pytest.fixture(scope="module")
 def table(setup):
     """The single-point model on the pipeline's ranges, nodes every 0.5 mm and 5 mrad."""
@@ -173,8 +213,10 @@ def table(setup):
 def test_single_patch_poses_agree_with_the_table_at_its_nodes(setup, contact, table):
     # at its nodes the table holds the exact search and the general modules' factors; over the
     # whole range (tread, flange root, flange), 10-100 um, with and without a series compliance.
-    # Measured: contact positions within 1.1e-10 m, separation 5e-13 m, normal force 4.5e-8,
-    # a, b, f_ij 6e-8 (relative)
+    # Measured: contact positions within 2.5e-10 m, separation 5.5e-13 m; normal force, a, b,
+    # f_ij within 3.4e-7 (relative) except at one flange node: normal force 4.4e-7, b 1.1e-6,
+    # f33 2.5e-6. There the table's parabolic search lies 2.4e-10 m from the spline gap's
+    # stationary point (the kernel 1.8e-11 m) and the curvature changes fast along the wheel.
     s = setup
     eta, roll = (g.ravel() for g in np.meshgrid(table.table.lateral, table.table.roll, indexing="ij"))
     rng = np.random.default_rng(4)
@@ -187,7 +229,8 @@ def test_single_patch_poses_agree_with_the_table_at_its_nodes(setup, contact, ta
             np.testing.assert_allclose(state[name][single, 0], want[name][single], rtol=0, atol=1e-9, err_msg=name)
         np.testing.assert_allclose(state["separation"][single, 0], want["separation"][single], rtol=0, atol=1e-11)
         for name in ("normal_force", "a", "b", "f11", "f22", "f23", "f33"):
-            np.testing.assert_allclose(state[name][single, 0], want[name][single], rtol=3e-7, err_msg=name)
+            deviation = np.abs(state[name][single, 0] / want[name][single] - 1.0)
+            assert np.sort(deviation)[-2] < 5e-7 and deviation.max() < 5e-6, (name, np.sort(deviation)[-2:])
         assert np.all(state["normal_force"][single, 1:] == 0.0)
 
 
