@@ -288,42 +288,67 @@ def _creep_damping(side, yaw, contact, lever_y, arm, creepage, speed, head_heigh
 
 
 @numba.njit(cache=True)
-def _damping_gram(wheel, inverse_mass, rail, rail_inverse_mass, out):
-    """``out = Q^T M^-1 Q`` (wheels x patches, same) for the factors of :func:`_creep_damping`:
-    ``wheel^T W wheel`` with the wheels' inverse mass ``W`` (8, 6, 8, 6) plus ``rail^T G rail``
-    with the rail's, ``G`` (3, 8, 8) (:meth:`Track.point_inverse_mass`; none if empty). The wheel
-    term of two wheels that share no vehicle DOF (``W`` block zero: other wheelsets) is skipped,
-    a sum of zeros."""
+def _damped_patches(wheel, rail, out):
+    """Flat indices ``k P + j`` of the patches with a non-zero factor of :func:`_creep_damping`
+    into ``out``, in order; returns their number. The others (no load, or the creep force
+    saturated) have zero columns in ``Q`` and add nothing to the Woodbury solve."""
     n_wheels, n_patches = wheel.shape[1], wheel.shape[2]
+    count = 0
     for k in range(n_wheels):
-        for m in range(n_wheels):
-            coupled = False
-            for a in range(6):
-                for b in range(6):
-                    coupled = coupled or inverse_mass[k, a, m, b] != 0.0
-            for j in range(n_patches):
-                for i in range(n_patches):
-                    value = 0.0
-                    if coupled:
-                        for a in range(6):
-                            for b in range(6):
-                                value += wheel[a, k, j] * inverse_mass[k, a, m, b] * wheel[b, m, i]
-                    if rail_inverse_mass.shape[0]:
-                        for q in range(3):
-                            value += rail[q, k, j] * rail_inverse_mass[q, k, m] * rail[q, m, i]
-                    out[k * n_patches + j, m * n_patches + i] = value
+        for j in range(n_patches):
+            damped = False
+            for a in range(wheel.shape[0]):
+                damped = damped or wheel[a, k, j] != 0.0
+            for q in range(rail.shape[0]):
+                damped = damped or rail[q, k, j] != 0.0
+            if damped:
+                out[count] = k * n_patches + j
+                count += 1
+    return count
 
 
 @numba.njit(cache=True)
-def _damping_solve(wheel, rail, gram, s, wheel_rates, rail_rates, wheel_load, rail_load):
-    """The small solve of Woodbury's identity: ``y = (I / s + Q^T M^-1 Q)^-1 Q^T r`` from the
-    wheel and rail rates of ``r`` (6 wheels x 6 ``wheel_rates``, (3, wheels) ``rail_rates``;
-    ``gram`` = ``Q^T M^-1 Q`` of :func:`_damping_gram`), and the loads ``Q y`` on the wheels
-    (wheels, 6) and on the rails (3, wheels). The matrix is symmetric positive definite (a Gram
-    matrix plus ``I / s``): Cholesky's factorisation of its lower triangle, then the two
-    triangular solves."""
+def _damping_gram(wheel, inverse_mass, rail, rail_inverse_mass, damped, out):
+    """``out = Q^T M^-1 Q`` over the ``damped`` patches (flat indices ``k P + j``) for the factors
+    of :func:`_creep_damping`: ``wheel^T (W wheel)`` with the wheels' inverse mass ``W`` (8, 6, 8,
+    6), the product ``W wheel`` formed once per patch, plus ``rail^T G rail`` with the rail's,
+    ``G`` (3, 8, 8) (:meth:`Track.point_inverse_mass`; none if empty). Symmetric: the upper
+    triangle mirrored."""
     n_wheels, n_patches = wheel.shape[1], wheel.shape[2]
-    n = n_wheels * n_patches
+    n = damped.size
+    rates = np.empty((n, n_wheels, 6))  # W wheel: the wheels' rates under a unit load of patch c
+    for c in range(n):
+        m, i = damped[c] // n_patches, damped[c] % n_patches
+        for k in range(n_wheels):
+            for a in range(6):
+                value = 0.0
+                for b in range(6):
+                    value += inverse_mass[k, a, m, b] * wheel[b, m, i]
+                rates[c, k, a] = value
+    for r in range(n):
+        k, j = damped[r] // n_patches, damped[r] % n_patches
+        for c in range(r, n):
+            m, i = damped[c] // n_patches, damped[c] % n_patches
+            value = 0.0
+            for a in range(6):
+                value += wheel[a, k, j] * rates[c, k, a]
+            if rail_inverse_mass.shape[0]:
+                for q in range(3):
+                    value += rail[q, k, j] * rail_inverse_mass[q, k, m] * rail[q, m, i]
+            out[r, c] = value
+            out[c, r] = value
+
+
+@numba.njit(cache=True)
+def _damping_solve(wheel, rail, gram, damped, s, wheel_rates, rail_rates, wheel_load, rail_load):
+    """The small solve of Woodbury's identity over the ``damped`` patches (flat indices ``k P +
+    j``): ``y = (I / s + Q^T M^-1 Q)^-1 Q^T r`` from the wheel and rail rates of ``r`` (6 wheels
+    x 6 ``wheel_rates``, (3, wheels) ``rail_rates``; ``gram`` = ``Q^T M^-1 Q`` of
+    :func:`_damping_gram`), and the loads ``Q y`` on the wheels (wheels, 6) and on the rails (3,
+    wheels). The matrix is symmetric positive definite (a Gram matrix plus ``I / s``): Cholesky's
+    factorisation of its lower triangle, then the two triangular solves."""
+    n_patches = wheel.shape[2]
+    n = damped.size
     L = np.zeros((n, n))
     for j in range(n):
         d = gram[j, j] + 1.0 / s
@@ -336,14 +361,14 @@ def _damping_solve(wheel, rail, gram, s, wheel_rates, rail_rates, wheel_load, ra
                 value -= L[i, q] * L[j, q]
             L[i, j] = value / L[j, j]
     b = np.zeros(n)
-    for k in range(n_wheels):
-        for j in range(n_patches):
-            value = 0.0
-            for a in range(6):
-                value += wheel[a, k, j] * wheel_rates[k, a]
-            for q in range(rail_rates.shape[0]):
-                value += rail[q, k, j] * rail_rates[q, k]
-            b[k * n_patches + j] = value
+    for r in range(n):
+        k, j = damped[r] // n_patches, damped[r] % n_patches
+        value = 0.0
+        for a in range(6):
+            value += wheel[a, k, j] * wheel_rates[k, a]
+        for q in range(rail_rates.shape[0]):
+            value += rail[q, k, j] * rail_rates[q, k]
+        b[r] = value
     y = np.empty(n)
     for i in range(n):  # L z = b
         value = b[i]
@@ -355,17 +380,14 @@ def _damping_solve(wheel, rail, gram, s, wheel_rates, rail_rates, wheel_load, ra
         for q in range(i + 1, n):
             value -= L[q, i] * y[q]
         y[i] = value / L[i, i]
-    for k in range(n_wheels):
+    wheel_load[:] = 0.0
+    rail_load[:] = 0.0
+    for r in range(n):
+        k, j = damped[r] // n_patches, damped[r] % n_patches
         for a in range(6):
-            value = 0.0
-            for j in range(n_patches):
-                value += wheel[a, k, j] * y[k * n_patches + j]
-            wheel_load[k, a] = value
+            wheel_load[k, a] += wheel[a, k, j] * y[r]
         for q in range(rail_load.shape[0]):
-            value = 0.0
-            for j in range(n_patches):
-                value += rail[q, k, j] * y[k * n_patches + j]
-            rail_load[q, k] = value
+            rail_load[q, k] += rail[q, k, j] * y[r]
 
 
 @numba.njit(cache=True)
@@ -412,7 +434,8 @@ def _creep_damping_correction(
     """``r <- (I + s M^-1 C)^-1 r`` in place for the lateral creep damping ``C = Q Q^T`` of the
     patches (Woodbury; :meth:`CoupledSystem.acceleration_and_damping`): the factors of
     :func:`_creep_damping`, the Gram matrix of :func:`_damping_gram` (the rail's part from the
-    ``sampling`` of :meth:`Track.point_sampling`, none when it is empty: a rigid track), the rates
+    ``sampling`` of :meth:`Track.point_sampling`, none when it is empty: a rigid track) over the
+    damped patches (:func:`_damped_patches`), the rates
     ``Q^T r`` of the vehicle part ``rv`` (``TR rv``) and of the rail block ``rail_block`` (rows,
     n_modes) of the track part, :func:`_damping_solve`, and the loads back: ``rv -= TR^T y_w /
     m`` with the masses the integrator steps (``stepped_mass``), ``rail_block -= `` the loads on
@@ -425,15 +448,16 @@ def _creep_damping_correction(
     G = np.empty((n_rail, n_wheels, n_wheels))
     if n_rail:
         sample_gram(six_rows, rail_rows, amp_gram, S, G)
-    n = n_wheels * n_patches
-    H = np.empty((n, n))
-    _damping_gram(wheel, inverse_mass, rail, G, H)
+    damped = np.empty(n_wheels * n_patches, np.int64)
+    damped = damped[: _damped_patches(wheel, rail, damped)]
+    H = np.empty((damped.size, damped.size))
+    _damping_gram(wheel, inverse_mass, rail, G, damped, H)
     wheel_rates = np.dot(TR, rv).reshape(n_wheels, 6)
     rail_rates = np.zeros((n_rail, n_wheels))
     if n_rail:
         sample_rail(rail_block, six_rows, rail_rows, amp, S, rail_rates)
     wheel_load, rail_load = np.empty((n_wheels, 6)), np.empty((n_rail, n_wheels))
-    _damping_solve(wheel, rail, H, s, wheel_rates, rail_rates, wheel_load, rail_load)
+    _damping_solve(wheel, rail, H, damped, s, wheel_rates, rail_rates, wheel_load, rail_load)
     back = np.dot(wheel_load.reshape(-1), TR)
     for i in range(rv.size):
         rv[i] -= back[i] / stepped_mass[i]

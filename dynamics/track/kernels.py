@@ -9,6 +9,7 @@ All ``cache=True``: compiled once into ``__pycache__``.
 
 import numba
 import numpy as np
+import scipy.fft  # compiled in the kernels through rocket-fft (numba's extension for scipy.fft)
 
 
 @numba.njit(cache=True)
@@ -86,6 +87,34 @@ def fold_pads(ru, rv, rows, k_scale, c_scale, amp, runs, run_signs, out):
     ``c_scale``, in one call."""
     fold_add(ru, rows, k_scale, amp, runs, run_signs, out)
     fold_add(rv, rows, c_scale, amp, runs, run_signs, out)
+
+
+@numba.njit(cache=True)
+def track_forces(
+    ru, rv, us, vs, rows, k_scale, c_scale, back_scale, amp, runs, run_signs, gain, pad_reaction, rail_stiffness,
+    coupling, fr, fs,
+):  # fmt: skip
+    """The track's linear forces ``K u + C v`` (:meth:`Track.internal_force`) in one pass: the rail
+    side of the pad forces at the DST-I bins (:func:`fold_pads` of the rail blocks ``ru``, ``rv``),
+    one forward DST-I to the sleepers, the sleeper-block springs (:func:`sleeper_forces` of the
+    block states ``us``, ``vs`` into ``fs``), the rails' own stiffness ``rail_stiffness * ru`` into
+    ``fr`` (with the deflection/rotation ``coupling`` of two-branch Timoshenko blocks: 8 rows),
+    and the pad forces back onto the modes (one inverse DST-I, :func:`unfold_add`)."""
+    pads = np.zeros((rows.size, us.shape[1]))
+    fold_pads(ru, rv, rows, k_scale, c_scale, amp, runs, run_signs, pads)
+    pads = scipy.fft.dst(pads, type=1, axis=-1)
+    sleeper_forces(us, vs, gain, pad_reaction, pads, fs)
+    for r in range(fr.shape[0]):
+        for k in range(fr.shape[1]):
+            fr[r, k] = rail_stiffness[r, k] * ru[r, k]
+    if fr.shape[0] == 8:
+        for r in range(0, 4, 2):
+            for k in range(fr.shape[1]):
+                fr[r, k] += coupling[k] * ru[r + 1, k]
+        for r in range(1, 4, 2):
+            for k in range(fr.shape[1]):
+                fr[r, k] += coupling[k] * ru[r - 1, k]
+    unfold_add(scipy.fft.dst(pads, type=1, axis=-1), rows, back_scale, amp, runs, run_signs, fr)
 
 
 @numba.njit(cache=True)

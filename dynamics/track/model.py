@@ -99,13 +99,12 @@ from scipy.special import polygamma
 from dynamics.track import assembly, statics
 from dynamics.track.kernels import (
     fold_add,
-    fold_pads,
     fold_runs,
     load_rails,
     sample_gram,
     sample_rails,
     shifted_sines,
-    sleeper_forces,
+    track_forces,
     unfold_add,
 )
 from dynamics.track.layout import (
@@ -116,20 +115,6 @@ from dynamics.track.layout import (
     TRACK_KEYS,
     check_track_values,
 )
-
-try:  # the pocketfft transform that scipy.fft.dst dispatches to, called without its per-call overhead
-    from scipy.fft._pocketfft.pypocketfft import dst as _pocketfft_dst
-except ImportError:  # a scipy without it: through scipy.fft
-    _pocketfft_dst = None
-
-
-def dst1_rows(x):
-    """Unnormalised DST-I of each row of ``x`` (rows, N), in place: ``scipy.fft.dst(x, type=1,
-    axis=-1, overwrite_x=True)`` (the same pocketfft call, bit for bit), without the ~10 us of
-    scipy.fft's backend dispatch and argument checks per call. ``x``: C-contiguous float64."""
-    if _pocketfft_dst is None:
-        return scipy.fft.dst(x, type=1, axis=-1, overwrite_x=True)
-    return _pocketfft_dst(x, 1, (x.ndim - 1,), 0, x, 1, None)
 
 
 def timoshenko_blocks(beta, EI, kGA, m, rhoI):
@@ -294,6 +279,10 @@ class Track:
         self._bin_signs = np.select([(residue >= 1) & (residue <= N), residue >= N + 2], [1.0, -1.0], 0.0)
         self._fold_runs = fold_runs(self._bins, self._bin_signs)
         self._sleeper_block = slice(self.slices["sleeper_vertical"].start, self.n_dof)
+        self._force_operands = (  # the constant arguments of track_forces (internal_force)
+            self._sampled_rows, self._pad_k_scale, self._pad_c_scale, self._back_scale, self._amp6, *self._fold_runs,
+            self._sleeper_gain, self._pad_reaction, self._K_rail_rows, self._Kqp,
+        )  # fmt: skip
         self._max_frequency = None
         self._sampling_key = None
         self._sampling = None
@@ -337,33 +326,13 @@ class Track:
         (see :func:`dynamics.track.assembly.sleeper_gains`), plus the differences of the ballast
         shear springs.
         """
-        n, N = self.n_modes, self.n_sleepers
-        nr = self._n_rail_rows
-        ru = u[: nr * n].reshape(nr, n)
-        rv = v[: nr * n].reshape(nr, n)
-        rows, runs = self._sampled_rows, self._fold_runs
-        amp = self._amp6
-        pads = np.zeros((6, N))
-        fold_pads(ru, rv, rows, self._pad_k_scale, self._pad_c_scale, amp, *runs, pads)
-        pads = dst1_rows(pads)  # rail side of the pad forces
-
-        block = self._sleeper_block
+        n, N, nr = self.n_modes, self.n_sleepers, self._n_rail_rows
         f = np.empty(self.n_dof)
-        sleeper_forces(
-            u[block].reshape(5, N),
-            v[block].reshape(5, N),
-            self._sleeper_gain,
-            self._pad_reaction,
-            pads,
-            f[block].reshape(5, N),
-        )
-
-        fr = f[: nr * n].reshape(nr, n)
-        np.multiply(self._K_rail_rows, ru, out=fr)
-        if nr == 8:  # deflection/rotation coupling of the two-branch Timoshenko blocks
-            fr[0:4:2] += self._Kqp * ru[1:4:2]
-            fr[1:4:2] += self._Kqp * ru[0:4:2]
-        unfold_add(dst1_rows(pads), rows, self._back_scale, amp, *runs, fr)
+        block = self._sleeper_block
+        track_forces(
+            u[: nr * n].reshape(nr, n), v[: nr * n].reshape(nr, n), u[block].reshape(5, N), v[block].reshape(5, N),
+            *self._force_operands, f[: nr * n].reshape(nr, n), f[block].reshape(5, N),
+        )  # fmt: skip
         return f
 
     # ------------------------------------------------------------------ assembled matrices, statics

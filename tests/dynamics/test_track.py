@@ -1,5 +1,6 @@
 """Ballasted track model: free-rail closed forms, statics, receptance physics and the interface."""
 
+import numba
 import numpy as np
 import pytest
 import scipy.fft
@@ -431,15 +432,12 @@ def test_sampling_cache_compares_positions_by_value(values):
     np.testing.assert_allclose(long._sines(x), np.sin(np.outer(x, long.beta)), rtol=0, atol=3e-12)
 
 
-def test_dst1_rows_is_scipy_dst_bit_for_bit():
-    # internal_force's transform without scipy.fft's dispatch: the same numbers, in place
-    from dynamics.track.model import dst1_rows
-
+def test_compiled_dst_is_scipy_dst_bit_for_bit():
+    # the transform of the compiled track forces (rocket-fft's scipy.fft.dst in numba) is
+    # scipy.fft.dst itself: the same numbers
+    compiled = numba.njit(lambda x: scipy.fft.dst(x, type=1, axis=-1))
     x = np.random.default_rng(3).standard_normal((6, 119))
-    reference = scipy.fft.dst(x, type=1, axis=-1)
-    y = x.copy()
-    assert dst1_rows(y) is y
-    np.testing.assert_array_equal(y, reference)
+    np.testing.assert_array_equal(compiled(x), scipy.fft.dst(x, type=1, axis=-1))
 
 
 # ---------------------------------------------------------------- receptance
