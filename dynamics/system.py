@@ -94,8 +94,8 @@ import numba
 import numpy as np
 
 from dynamics.contact.model import _FIELDS, she_creep_force
-from dynamics.track.kernels import load_rails, sample_gram, sample_rail, sample_rails
-from dynamics.vehicle import N_WHEELSETS
+from dynamics.track.kernels import load_rails, sample_gram, sample_rail, sample_rails, track_forces
+from dynamics.vehicle import N_WHEELSETS, _maxwell_terms
 
 SIDE_SIGN = np.tile([1.0, -1.0], N_WHEELSETS)  # wheels: ws1 L, ws1 R, ...
 N_WHEELS = 2 * N_WHEELSETS
@@ -538,6 +538,41 @@ def _contact_loads(
 
 
 @numba.njit(cache=True)
+def _coupled_accelerations(
+    side, disp, rate, contact, rail, vertical_slope, speed, nominal_radius, head_height, spin_moment, TR, six_rows,
+    rail_rows, amp, S, u, v, layout, track_operands, track_mass, vehicle_operands, maxwell_operands, creepage, creep,
+    arm, lever_y, force, moment, a,
+):  # fmt: skip
+    """The second half of an acceleration on the modal track in one compiled pass: the track's
+    linear forces (:func:`~dynamics.track.kernels.track_forces` with ``track_operands``), the
+    contact loads and the track's accelerations (:func:`_contact_loads`), the Maxwell elements'
+    terms (:func:`~dynamics.vehicle._maxwell_terms` with ``maxwell_operands``, none if empty)
+    and the vehicle's accelerations (:func:`_vehicle_accelerations` with ``vehicle_operands`` =
+    gravity, K, C, masses, drive), into ``a``. ``layout`` = (vehicle DOFs, rail rows, modes per
+    row, first sleeper-block entry of the track, sleepers)."""
+    n_vehicle, n_rows, n_modes, block, n_sleepers = layout
+    n_track = track_mass.size
+    ut, vt = u[n_vehicle : n_vehicle + n_track], v[n_vehicle : n_vehicle + n_track]
+    f_internal = np.empty(n_track)
+    n_rail = n_rows * n_modes
+    track_forces(
+        ut[:n_rail].reshape(n_rows, n_modes), vt[:n_rail].reshape(n_rows, n_modes),
+        ut[block:].reshape(-1, n_sleepers), vt[block:].reshape(-1, n_sleepers), *track_operands,
+        f_internal[:n_rail].reshape(n_rows, n_modes), f_internal[block:].reshape(-1, n_sleepers),
+    )  # fmt: skip
+    f_vehicle = np.empty(n_vehicle)
+    _contact_loads(
+        side, disp, rate, contact, rail, vertical_slope, speed, nominal_radius, head_height, spin_moment, TR,
+        six_rows, rail_rows, amp, S, f_internal, track_mass, creepage, creep, arm, lever_y, force, moment, f_vehicle,
+        a[n_vehicle : n_vehicle + n_track],
+    )  # fmt: skip
+    if len(maxwell_operands[0]):
+        _maxwell_terms(*maxwell_operands, v[:n_vehicle], v[n_vehicle + n_track :], f_vehicle, a[n_vehicle + n_track :])
+    gravity, K, C, mass, drive = vehicle_operands
+    _vehicle_accelerations(gravity, f_vehicle, drive, K, u[:n_vehicle], C, v[:n_vehicle], mass, a[:n_vehicle])
+
+
+@numba.njit(cache=True)
 def _vehicle_accelerations(gravity, load, drive, K, uv, C, vv, mass, out):
     """``out = (f_gravity + (f + f_drive) - K u - C v) / m`` (``drive`` empty: none), one pass."""
     stiffness, damping = np.dot(K, uv), np.dot(C, vv)
@@ -790,6 +825,14 @@ class CoupledSystem:
         # the modal track's sampled rails (the compiled path of _acceleration) and its rail block
         self._sampled_track = hasattr(track, "point_sampling")
         self._rail_entries = track.slices["sleeper_vertical"].start if self._sampled_track else 0
+        if self._sampled_track:  # the state's layout for the compiled acceleration (_coupled_accelerations)
+            rows = self._rail_entries // track.n_modes
+            self._layout = (self.n_vehicle, rows, track.n_modes, self._rail_entries, track.n_sleepers)
+        veh = vehicle
+        self._maxwell_operands = (
+            veh.maxwell_G, veh.maxwell_series_stiffness, veh.maxwell_damping, veh.maxwell_blowoff_force,
+            veh.maxwell_blowoff_damping,
+        )  # fmt: skip
         self._set_out_of_roundness(out_of_roundness, initial_wheel_angle)
         if not np.isfinite(traction_coefficient):
             raise ValueError(f"traction_coefficient: expected a finite number, got {traction_coefficient!r}")
@@ -1079,24 +1122,22 @@ class CoupledSystem:
 
     def _sampled_acceleration(self, t, u, v):
         """:meth:`_acceleration` on the modal track: the steps of :meth:`contact_state` and
-        :meth:`contact_forces` in :meth:`_posed_contact` and :func:`_contact_loads` (the same
-        numbers, fewer calls)."""
-        track = self.track
+        :meth:`contact_forces` in :meth:`_posed_contact` and :func:`_coupled_accelerations` (the
+        same numbers, fewer calls)."""
+        track, veh, g = self.track, self.vehicle, self.geometry
         x, sampling, disp, rate, rail, _, dz_seen, _, contact = self._posed_contact(t, u, v)
         S, six_rows, rail_rows, amp = sampling[:4]
-        uv, vv = u[self.vehicle_slice], v[self.vehicle_slice]
-        f_internal = track.internal_force(u[self.track_slice], v[self.track_slice])
         P = self.n_patches
         creepage, creep, lever_y = np.empty((3, N_WHEELS, P)), np.empty((3, N_WHEELS, P)), np.empty((N_WHEELS, P))
         arm, force, moment = np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3))
         a = np.empty(self.n_dof)
-        f_vehicle = np.empty(self.n_vehicle)
-        _contact_loads(
-            SIDE_SIGN, disp, rate, contact, rail, dz_seen, self.speed, self.geometry.nominal_radius,
-            self.geometry.head_height, self.contact.spin_moment, self._TR, six_rows, rail_rows, amp, S, f_internal,
-            track.mass, creepage, creep, arm, lever_y, force, moment, f_vehicle, a[self.track_slice],
+        drive = self._no_drive if self._drive is None else self._drive
+        _coupled_accelerations(
+            SIDE_SIGN, disp, rate, contact, rail, dz_seen, self.speed, g.nominal_radius, g.head_height,
+            self.contact.spin_moment, self._TR, six_rows, rail_rows, amp, S, u, v, self._layout,
+            track.force_operands, track.mass, (veh.gravity, veh.K, self.damping, veh.mass, drive),
+            self._maxwell_operands, creepage, creep, arm, lever_y, force, moment, a,
         )  # fmt: skip
-        self._vehicle_acceleration(uv, vv, v, f_vehicle, a)
         return a, _Patches(contact, creepage, lever_y, arm, disp[:, 5], x, sampling)
 
     def _vehicle_acceleration(self, uv, vv, v, f_vehicle, a):

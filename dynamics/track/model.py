@@ -279,7 +279,7 @@ class Track:
         self._bin_signs = np.select([(residue >= 1) & (residue <= N), residue >= N + 2], [1.0, -1.0], 0.0)
         self._fold_runs = fold_runs(self._bins, self._bin_signs)
         self._sleeper_block = slice(self.slices["sleeper_vertical"].start, self.n_dof)
-        self._force_operands = (  # the constant arguments of track_forces (internal_force)
+        self.force_operands = (  # the constant arguments of track_forces (internal_force)
             self._sampled_rows, self._pad_k_scale, self._pad_c_scale, self._back_scale, self._amp6, *self._fold_runs,
             self._sleeper_gain, self._pad_reaction, self._K_rail_rows, self._Kqp,
         )  # fmt: skip
@@ -331,7 +331,7 @@ class Track:
         block = self._sleeper_block
         track_forces(
             u[: nr * n].reshape(nr, n), v[: nr * n].reshape(nr, n), u[block].reshape(5, N), v[block].reshape(5, N),
-            *self._force_operands, f[: nr * n].reshape(nr, n), f[block].reshape(5, N),
+            *self.force_operands, f[: nr * n].reshape(nr, n), f[block].reshape(5, N),
         )  # fmt: skip
         return f
 
