@@ -124,11 +124,18 @@ def _zhai_update(u, v, a, a_prev, dt, psi, phi, n_second):
 
 
 @numba.njit(cache=True)
-def _filtered(a, D, gain, v, out):
-    """``out = D a - gain v``: the stiffness filter's scaling and its numerical damping, one pass."""
-    for i in range(out.size):
-        out[i] = a[i] * D[i] - gain[i] * v[i]
+def _filtered(a, D, gain, v, previous, out):
+    """``out = D a - gain v``: the stiffness filter's scaling and its numerical damping, one pass;
+    minus ``previous`` unless it is empty (the increment that the implicit creep damping solves for)."""
+    if previous.size:
+        for i in range(out.size):
+            out[i] = (a[i] * D[i] - gain[i] * v[i]) - previous[i]
+    else:
+        for i in range(out.size):
+            out[i] = a[i] * D[i] - gain[i] * v[i]
 
+
+_NONE = np.empty(0)  # no previous acceleration for _filtered
 
 CHECK_EVERY = 100
 """Default steps between two instability checks of :func:`integrate` (and its ``remap`` calls)."""
@@ -503,15 +510,17 @@ class ZhaiIntegrator:
             a, solve = a
         if np.shape(a) != self.u.shape:
             raise ValueError(f"acceleration(t, u, v) returned shape {np.shape(a)}, expected {self.u.shape}")
+        increment = self.implicit_damping and previous is not None  # the creep damping solves for a - a~_{n-1}
         if self.stiffness_filter is None:
             np.copyto(out, a)
         elif self._damping_gain is None:
             np.multiply(a, self.stiffness_filter, out=out)
-        else:
-            _filtered(a, self.stiffness_filter, self._damping_gain, self.v, out)
-        if not self.implicit_damping or previous is None:
+        else:  # with the increment formed in the same pass
+            _filtered(a, self.stiffness_filter, self._damping_gain, self.v, previous if increment else _NONE, out)
+        if not increment:
             return out
-        np.subtract(out, previous, out=out)
+        if self._damping_gain is None:
+            np.subtract(out, previous, out=out)
         correction = solve(out, 0.5 * self.dt)
         np.add(previous, correction, out=out)
         return out
