@@ -135,6 +135,16 @@ def _filtered(a, D, gain, v, previous, out):
             out[i] = a[i] * D[i] - gain[i] * v[i]
 
 
+@numba.njit(cache=True)
+def _centred(v, a, a_prev, half_step, n_second, out):
+    """``out = v + half_step (a - a_prev)`` on the first ``n_second`` entries, ``v`` beyond (the
+    centred velocity, :meth:`ZhaiIntegrator.centred_velocity`)."""
+    for i in range(n_second):
+        out[i] = v[i] + half_step * (a[i] - a_prev[i])
+    for i in range(n_second, v.size):
+        out[i] = v[i]
+
+
 _NONE = np.empty(0)  # no previous acceleration for _filtered
 
 CHECK_EVERY = 100
@@ -539,10 +549,8 @@ class ZhaiIntegrator:
         """``v_n + (dt / 2)(a_n - a_{n-1})`` of the second-order entries, the centred velocity
         ``(u_{n+1} - u_{n-1}) / (2 dt)`` of the displacement recurrence (module docstring, ``psi
         = phi = 1/2``; ``v_0`` at the start); the first-order states as they are. A new array."""
-        w = self.v.copy()
-        if self.n:
-            m = self.n_second
-            w[:m] += (0.5 * self.dt) * (self.a[:m] - self.a_prev[:m])
+        w = np.empty_like(self.v)
+        _centred(self.v, self.a, self.a_prev, 0.5 * self.dt if self.n else 0.0, self.n_second, w)
         return w
 
     def snapshot(self):

@@ -7,6 +7,7 @@ memory does not grow with its duration (60 s at 4 kHz are about 230 MiB of sampl
 """
 
 import netCDF4
+import numba
 import numpy as np
 import xarray as xr
 
@@ -188,37 +189,25 @@ def set_attributes(target, attrs):
 def sample(system, t, u, v):
     """One output sample: per wheel the resultant of its contact patches (forces summed, contact
     geometry and creepages weighted by the patches' normal forces, :meth:`ContactState.resultant`),
+    as the rows of ``wheels`` (:data:`WHEEL_QUANTITIES`, one compiled pass, :func:`_wheel_rows`),
     and with more than one patch per wheel the patches' own normal forces and contact positions."""
     c = system.contact_state(t, u, v)
-    uv = u[system.vehicle_slice]
-    s = SIDE_SIGN
-    force = c.wheel_force()
-    means = c.resultants(_RECORD_MEANS)
+    wheels = np.empty((len(WHEEL_QUANTITIES), c.normal_force.shape[0]))
+    _wheel_rows(
+        SIDE_SIGN, c.force, c.normal_force, c.creep_force_longitudinal, c.creep_force_lateral, c.rail_vertical,
+        c.rail_lateral, c.wheel_rotation, c.irregularity_vertical, c.radius_deviation,
+        tuple(getattr(c, name) for name in _RECORD_MEANS), c.separation, wheels,
+    )  # fmt: skip
     rec = dict(
         time=t,
-        normal_force=c.total("normal_force"),
-        vertical_force=force[:, 2],
-        lateral_force=-s * force[:, 1],
-        creep_force_longitudinal=c.total("creep_force_longitudinal"),
-        creep_force_lateral=c.total("creep_force_lateral"),
-        rail_vertical_displacement=c.rail_vertical,
-        rail_lateral_displacement=-s * c.rail_lateral,
-        wheel_roll=c.wheel_rotation[:, 0],
-        wheel_yaw=c.wheel_rotation[:, 2],
-        irregularity=c.irregularity_vertical,
-        wheel_radius_deviation=c.radius_deviation,
-        contact_semi_axis_a=means[-2],
-        contact_semi_axis_b=means[-1],
+        wheels=wheels,
         wheel_angle=system.wheel_angle(t, u),
-        vehicle=uv.copy(),
+        vehicle=u[system.vehicle_slice].copy(),
         yaw_damper_force=system.vehicle.maxwell_forces(v[system.maxwell_slice]),
     )
-    for name, mean in zip(PATCH_RESULTANTS, means):
-        rec[name] = mean
     if system.n_patches > 1:
-        carries = c.normal_force > 0.0
         rec["patch_normal_force"] = c.normal_force.copy()
-        rec["patch_wheel_contact_y"] = np.where(carries, c.wheel_contact_y, np.nan)
+        rec["patch_wheel_contact_y"] = np.where(c.normal_force > 0.0, c.wheel_contact_y, np.nan)
     return rec
 
 
@@ -233,7 +222,64 @@ PATCH_RESULTANTS = (
 )
 """Per-wheel output quantities that are normal-force-weighted means over the contact patches."""
 
-_RECORD_MEANS = PATCH_RESULTANTS + ("a", "b")  # the patch means of a record, semi-axes last
+_RECORD_MEANS = PATCH_RESULTANTS + ("a", "b")  # the contact fields of the patch means, semi-axes last
+
+WHEEL_QUANTITIES = (
+    "normal_force",
+    "vertical_force",
+    "lateral_force",
+    "creep_force_longitudinal",
+    "creep_force_lateral",
+    "rail_vertical_displacement",
+    "rail_lateral_displacement",
+    "wheel_roll",
+    "wheel_yaw",
+    "irregularity",
+    "wheel_radius_deviation",
+    *PATCH_RESULTANTS,
+    "contact_semi_axis_a",
+    "contact_semi_axis_b",
+)
+"""The per-wheel quantities of a sample, the rows of its ``wheels`` (the patch means last, in the
+order of ``_RECORD_MEANS``)."""
+
+
+@numba.njit(cache=True)
+def _wheel_rows(
+    side, force, normal_force, creep_x, creep_y, rail_vertical, rail_lateral, rotation, irregularity, deviation,
+    means, separation, out,
+):  # fmt: skip
+    """The rows of :data:`WHEEL_QUANTITIES` into ``out`` (quantities, wheels): the patch sums of
+    the normal force, the vertical and lateral (``-side F_y``) force and the creep forces, the rail
+    displacements (lateral ``-side y``), the wheel's roll and yaw, the irregularity and radius
+    deviation, then the normal-force-weighted patch means of the fields ``means`` (the deepest
+    patch's value on a wheel without load: :meth:`ContactState.resultant`)."""
+    n_wheels, n_patches = normal_force.shape
+    for k in range(n_wheels):
+        total, vertical, lateral, fx, fy = 0.0, 0.0, 0.0, 0.0, 0.0
+        for j in range(n_patches):
+            total += normal_force[k, j]
+            vertical += force[k, j, 2]
+            lateral += force[k, j, 1]
+            fx += creep_x[k, j]
+            fy += creep_y[k, j]
+        out[0, k], out[1, k], out[2, k], out[3, k], out[4, k] = total, vertical, -side[k] * lateral, fx, fy
+        out[5, k], out[6, k] = rail_vertical[k], -side[k] * rail_lateral[k]
+        out[7, k], out[8, k], out[9, k], out[10, k] = rotation[k, 0], rotation[k, 2], irregularity[k], deviation[k]
+        deepest = 0
+        for j in range(n_patches):
+            if separation[k, j] < separation[k, deepest]:
+                deepest = j
+        for f in range(len(means)):
+            value = means[f][k, deepest]
+            if n_patches == 1:
+                value = means[f][k, 0]
+            elif total > 0.0:
+                value = 0.0
+                for j in range(n_patches):
+                    value += normal_force[k, j] * means[f][k, j]
+                value /= total
+            out[11 + f, k] = value
 
 
 def variables(built, records):
@@ -284,8 +330,9 @@ def variables(built, records):
     }
     weighted = PATCH_RESULTANTS + ("contact_semi_axis_a", "contact_semi_axis_b")
     data = {}
+    wheels = records["wheels"]
     for name, (units, long_name) in per_wheel.items():
-        arr = records[name].reshape(len(t), N_WHEELSETS, 2)
+        arr = wheels[:, WHEEL_QUANTITIES.index(name)].reshape(len(t), N_WHEELSETS, 2)
         if name in weighted and system.n_patches > 1:
             long_name += " (mean over the contact patches weighted by their normal forces)"
         data[name] = (("time", "wheelset", "side"), arr, {"units": units, "long_name": long_name})

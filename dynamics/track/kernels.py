@@ -144,14 +144,21 @@ def rotated_sines(theta, out):
 
 @numba.njit(cache=True, fastmath={"reassoc", "contract"})  # vectorised sums; NaN and inf kept
 def sample_rails(ru, rv, six_rows, rail_rows, amp, S, out):
-    """``out[q, p] = sum_k amp[r, k] ru[r', k] S[p, k]`` (and ``out[3 + q, p]`` with ``rv``) for
-    the field ``q`` (w, v, phi) of each point's side: ``r = six_rows[q, p]``, ``r' = rail_rows[q, p]``
-    (:func:`sample_rail` of each state)."""
-    sample_rail(ru, six_rows, rail_rows, amp, S, out[:3])
-    sample_rail(rv, six_rows, rail_rows, amp, S, out[3:])
+    """``out[q, p] = sum_k amp[r, k] ru[r', k] S[p, k]`` and ``out[3 + q, p]`` the same of ``rv``,
+    for the field ``q`` (w, v, phi) of each point's side: ``r = six_rows[q, p]``, ``r' =
+    rail_rows[q, p]`` (:func:`sample_rail` of each state, the shape ``amp S`` formed once)."""
+    for p in range(S.shape[0]):
+        for q in range(3):
+            r, rr = six_rows[q, p], rail_rows[q, p]
+            displacement, velocity = 0.0, 0.0
+            for k in range(S.shape[1]):
+                shape = amp[r, k] * S[p, k]
+                displacement += shape * ru[rr, k]
+                velocity += shape * rv[rr, k]
+            out[q, p], out[3 + q, p] = displacement, velocity
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath={"reassoc", "contract"})  # vectorised sums; NaN and inf kept
 def sample_rail(ru, six_rows, rail_rows, amp, S, out):
     """``out[q, p] = sum_k amp[r, k] ru[r', k] S[p, k]``: one rail state at the points."""
     for p in range(S.shape[0]):
