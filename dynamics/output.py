@@ -186,12 +186,14 @@ def set_attributes(target, attrs):
             target.setncattr(key, value)
 
 
-def sample(system, t, u, v):
+def sample(system, t, u, v, posed=None):
     """One output sample: per wheel the resultant of its contact patches (forces summed, contact
     geometry and creepages weighted by the patches' normal forces, :meth:`ContactState.resultant`),
     as the rows of ``wheels`` (:data:`WHEEL_QUANTITIES`, one compiled pass, :func:`_wheel_rows`),
-    and with more than one patch per wheel the patches' own normal forces and contact positions."""
-    c = system.contact_state(t, u, v)
+    and with more than one patch per wheel the patches' own normal forces and contact positions.
+    ``posed``: the poses and patches of the step's acceleration at the same positions
+    (:meth:`CoupledSystem.posed_at`), kept."""
+    c = system.contact_state(t, u, v, posed=posed)
     wheels = np.empty((len(WHEEL_QUANTITIES), c.normal_force.shape[0]))
     _wheel_rows(
         SIDE_SIGN, c.force, c.normal_force, c.creep_force_longitudinal, c.creep_force_lateral, c.rail_vertical,

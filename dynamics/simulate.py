@@ -726,9 +726,9 @@ def run(built, settings, *, progress=False, path=None):
     else:
         records = SpooledRecords(built, path, dtype)
 
-    def store(t, u, v, a):
+    def store(t, u, v, a):  # the sample after a step at that step's poses and patches (posed_at)
         if t >= n_lead * dt - 0.5 * dt:
-            records.append(sample(system, t, u, v))
+            records.append(sample(system, t, u, v, system.posed_at(t)))
 
     failure = {}
     frozen = built.frozen  # quasi-static model: the held DOFs keep u0 (zero velocity, no acceleration)
@@ -763,7 +763,10 @@ def run(built, settings, *, progress=False, path=None):
         ts = system.track_slice
 
         def remap(t, u, v, a, a_prev):
-            return built.window.follow(system.positions(t).min(), (u[ts], v[ts], a[ts], a_prev[ts]))
+            moved = built.window.follow(system.positions(t).min(), (u[ts], v[ts], a[ts], a_prev[ts]))
+            if moved:  # the track's state remapped: the step's poses are not those of the sample
+                system.forget_posed()
+            return moved
 
     try:
         integrate(

@@ -488,6 +488,14 @@ def _wheel_poses(
 
 
 @numba.njit(cache=True)
+def _posed_rates(TR, vv, rv, six_rows, rail_rows, amp, S, rate, rail):
+    """The rates of :func:`_wheel_poses` alone: ``TR v_v`` into ``rate`` (wheels, 6) and the rail
+    axis rates at the wheels into ``rail[3:]``."""
+    rate[:] = np.dot(TR, vv).reshape(rate.shape)
+    sample_rail(rv, six_rows, rail_rows, amp, S, rail[3:])
+
+
+@numba.njit(cache=True)
 def _contact_loads(
     side,
     disp,
@@ -605,6 +613,11 @@ class RailGeometry:
 
 
 _Patches = namedtuple("_Patches", "contact creepage lever_y arm yaw position sampling")
+Posed = namedtuple("Posed", "time x sampling disp rate rail z_irr dz_irr dz_seen deviation contact")
+"""The wheels' poses and contact patches at one state (:meth:`CoupledSystem.posed_at`): time, track
+positions, rail sampling (None on a track stand-in), wheel displacements and rates (8, 6), rail axis
+states and rates (6, 8), vertical irregularity and its slope, the slope seen by the wheel, the
+radius deviation, the contact model's patches (fields, 8, P)."""
 """The patch arrays of an acceleration that the creep damping's solver needs: the contact fields
 (fields, wheels, patches), the creepages (3, wheels, patches), levers, arms, the wheels' yaw (8,)
 and track positions (8,), and the rail sampling there with the stiffness filter
@@ -839,6 +852,7 @@ class CoupledSystem:
         self.traction_coefficient = float(traction_coefficient)
         self.driving_torque = np.zeros(N_WHEELSETS)  # [N m] about +y, mu_t W_i r0 (static_equilibrium)
         self._drive = None  # its generalised force on the vehicle, None without traction
+        self._last_posed = None  # the poses of the last acceleration (posed_at)
         self._no_drive = np.zeros(0)
 
     def _set_out_of_roundness(self, wheels, initial_wheel_angle):
@@ -910,11 +924,10 @@ class CoupledSystem:
         """What an acceleration and a contact state share: the wheels' positions, the irregularity
         under them (the out-of-roundness added), the wheels' displacements and rates, the rail axis
         state at the wheels, the poses and the contact model's patches; on the modal track through
-        :func:`_wheel_poses`. Returns ``(x, sampling, disp, rate, rail, z_irr, dz_seen, deviation,
-        contact)``: ``sampling`` that of :meth:`Track.point_sampling` with the stiffness filter
-        (None on a track stand-in), ``rail`` (6, wheels) the rail axis' ``z, y, phi`` and their
-        rates, ``dz_seen`` the slope of the rail as the wheel sees it. Arguments as
-        :meth:`contact_state`."""
+        :func:`_wheel_poses`. Returns a :data:`Posed`: ``sampling`` that of
+        :meth:`Track.point_sampling` with the stiffness filter (None on a track stand-in), ``rail``
+        (6, wheels) the rail axis' ``z, y, phi`` and their rates, ``dz_seen`` the slope of the rail
+        as the wheel sees it. Arguments as :meth:`contact_state`."""
         uv, ut = u[self.vehicle_slice], u[self.track_slice]
         vv, vt = v[self.vehicle_slice], v[self.track_slice]
         x = self.positions(t)
@@ -943,18 +956,48 @@ class CoupledSystem:
         contact = self.contact.evaluate_poses(pose, np.empty(0) if hertz_only else self._compliance)
         if self.out_of_roundness is not None:
             contact[_RADIUS] += deviation[:, None]
-        return x, sampling, disp, rate, rail, z_irr, dz_seen, deviation, contact
+        return Posed(t, x, sampling, disp, rate, rail, z_irr, dz_irr, dz_seen, deviation, contact)
 
-    def contact_state(self, t, u, v, vertical_offset=0.0, hertz_only=False):
+    def _moved_contact(self, posed, u, v):
+        """``posed`` (on the modal track, at the same positions ``u``) at the velocities ``v``: the
+        wheels' rates, the rail axis' rates at the wheels (:func:`_posed_rates`) and the slope the
+        wheel sees (out-of-roundness) anew; the poses and patches depend on the positions only."""
+        vt = v[self.track_slice]
+        S, six_rows, rail_rows, amp = posed.sampling[:4]
+        rate, rail = np.empty((N_WHEELS, 6)), posed.rail.copy()
+        rows, n = self._rail_entries, self.track.n_modes
+        _posed_rates(self._TR, v[self.vehicle_slice], vt[:rows].reshape(-1, n), six_rows, rail_rows, amp, S, rate, rail)
+        dz_seen = posed.dz_seen
+        if self.out_of_roundness is not None:
+            dz_seen = posed.dz_irr + self.radius_deviation(posed.time, u, v)[1] / self.speed
+        return posed._replace(rate=rate, rail=rail, dz_seen=dz_seen)
+
+    def posed_at(self, t):
+        """The poses and patches of the last acceleration (:data:`Posed`) if it was at time ``t`` and
+        not forgotten since (:meth:`forget_posed`), else None: an output sample at the same
+        positions reuses them (:meth:`contact_state`, ``posed``)."""
+        posed = self._last_posed
+        return posed if posed is not None and posed.time == t else None
+
+    def forget_posed(self):
+        """Drop the last acceleration's poses (the state was changed in place at the same time: a
+        remap of the track window)."""
+        self._last_posed = None
+
+    def contact_state(self, t, u, v, vertical_offset=0.0, hertz_only=False, posed=None):
         """All contact quantities of the eight wheels at state ``(u, v)``, a :class:`ContactState`.
 
         ``vertical_offset`` [m] raises each wheel above its state and ``hertz_only`` drops the
-        series compliance (both for the static solution only).
+        series compliance (both for the static solution only). ``posed``: the :meth:`posed_at` of
+        the same time and positions ``u`` (an output sample after its step), whose poses and
+        patches are kept and only the velocity-dependent parts evaluated anew.
         """
         g = self.geometry
-        x, _, disp, rate, rail, z_irr, dz_seen, deviation, contact = self._posed_contact(
-            t, u, v, vertical_offset, hertz_only
-        )
+        if posed is None:
+            posed = self._posed_contact(t, u, v, vertical_offset, hertz_only)
+        else:
+            posed = self._moved_contact(posed, u, v)
+        _, x, _, disp, rate, rail, z_irr, _, dz_seen, deviation, contact = posed
         P = self.n_patches
         creepage, creep, lever_y = np.empty((3, N_WHEELS, P)), np.empty((3, N_WHEELS, P)), np.empty((N_WHEELS, P))
         arm, force, moment = np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3)), np.empty((N_WHEELS, P, 3))
@@ -1125,7 +1168,8 @@ class CoupledSystem:
         :meth:`contact_forces` in :meth:`_posed_contact` and :func:`_coupled_accelerations` (the
         same numbers, fewer calls)."""
         track, veh, g = self.track, self.vehicle, self.geometry
-        x, sampling, disp, rate, rail, _, dz_seen, _, contact = self._posed_contact(t, u, v)
+        posed = self._last_posed = self._posed_contact(t, u, v)
+        _, x, sampling, disp, rate, rail, _, _, dz_seen, _, contact = posed
         S, six_rows, rail_rows, amp = sampling[:4]
         P = self.n_patches
         creepage, creep, lever_y = np.empty((3, N_WHEELS, P)), np.empty((3, N_WHEELS, P)), np.empty((N_WHEELS, P))

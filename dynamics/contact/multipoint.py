@@ -739,7 +739,6 @@ class MultiPointContact:
         n = 2 * tables.search.shape[0] + 2  # extrema: at most two per search cell and the ends
         self._work = np.empty((_N_WORK, max(n, self.max_patches)))
         self._iwork = np.zeros((_CLAMPED + 1, max(n, self.max_patches)), np.int64)
-        self._last_key, self._last = None, None  # the last poses' key, a copy of their patches
 
     @classmethod
     def build(
@@ -885,22 +884,13 @@ class MultiPointContact:
     def evaluate_poses(self, pose, compliance=_EMPTY):
         """Contact patches of the wheels of ``pose`` (6, wheels), rows as
         :meth:`WheelRailContact.evaluate_poses`: the fields of :meth:`evaluate` in the order of
-        ``FIELDS``, shape (fields, wheels, max_patches). ``compliance`` (wheels,) or empty. The
-        patches of the last poses are kept: the same poses and compliances (by value) again return
-        a copy of them without a search."""
-        key = (pose.shape, pose.dtype.str, pose.tobytes(), compliance.dtype.str, compliance.tobytes())
-        if key == self._last_key:  # the same poses again (a time step's output sample): a copy
-            out, clamped = self._last
-            self.clamped_curvatures += clamped
-            return out.copy()
+        ``FIELDS``, shape (fields, wheels, max_patches). ``compliance`` (wheels,) or empty."""
         out = np.empty((_N_FIELDS, pose.shape[1], self.max_patches))
         self._iwork[_CLAMPED, 0] = 0
         outside = _evaluate_patches(pose, compliance, self._data, self._work, self._iwork, out)
-        clamped = int(self._iwork[_CLAMPED, 0])
-        self.clamped_curvatures += clamped
+        self.clamped_curvatures += int(self._iwork[_CLAMPED, 0])
         if outside >= 0:
             raise self._outside(pose)
-        self._last_key, self._last = key, (out.copy(), clamped)
         return out
 
     # the law of the single-point model, applied per patch: Fx, Fy, Mz of the state's shape

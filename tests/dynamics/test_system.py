@@ -13,6 +13,7 @@ from dynamics.system import ContactState, _patch_loads
 from dynamics.vehicle import GRAVITY
 from parameters import ParameterError, load_parameter_set
 from tests.shipped import build_inputs, parameter_path
+from wear.roughness import WheelOutOfRoundness
 
 REPOSITORY = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((REPOSITORY / "workflow" / "config" / "config.yaml").read_text())
@@ -149,6 +150,30 @@ def test_compiled_acceleration_is_that_of_the_contact_state(inputs):
     np.testing.assert_array_equal(a, a_general)
     np.testing.assert_array_equal(solved, solved_general)
     assert np.abs(solved - r).max() > 1e-6 * np.abs(r).max()  # the solve does something
+
+
+def test_sample_at_the_steps_poses_is_the_sample_evaluated_anew(inputs):
+    # An output sample after a step keeps that step's poses and patches (posed_at) and evaluates
+    # only the velocity-dependent parts at its (centred) velocity: the contact state of the
+    # general evaluation bit for bit, out-of-roundness included; the poses are those of the
+    # last acceleration's time only, and none after forget_posed (a window remap)
+    case, settings = short_case(300.0, 0.01)
+    wheels = [WheelOutOfRoundness(0.46, np.array([0.0, 2e-5, 1e-5]), np.array([0.0, 0.3, 1.1]))] * 8
+    built = build("posed", case, settings, **inputs, out_of_roundness=wheels)
+    system = built.system
+    rng = np.random.default_rng(5)
+    u = built.u0 * (1.0 + 0.05 * rng.standard_normal(built.u0.size)) + 1e-6 * rng.standard_normal(built.u0.size)
+    v = built.v0 + 1e-3 * rng.standard_normal(built.v0.size)
+    system.acceleration(0.0123, u, v)
+    assert system.posed_at(0.0124) is None
+    posed = system.posed_at(0.0123)
+    centred = v + 1e-3 * rng.standard_normal(v.size)
+    kept, anew = system.contact_state(0.0123, u, centred, posed=posed), system.contact_state(0.0123, u, centred)
+    for name in ("normal_force", "creepage_lateral", "creepage_spin", "creep_force_lateral", "force", "rail_lateral"):
+        np.testing.assert_array_equal(getattr(kept, name), getattr(anew, name), err_msg=name)
+    assert not np.array_equal(kept.creepage_lateral, system.contact_state(0.0123, u, v).creepage_lateral)
+    system.forget_posed()
+    assert system.posed_at(0.0123) is None
 
 
 def test_time_step_above_the_stability_bound_is_refused(inputs):
