@@ -523,8 +523,8 @@ def _contact_loads(
     f_vehicle,
     a_track,
 ):
-    """The second half, one compiled pass: creepages, creep forces and patch loads
-    (:func:`_patch_loads`, the rail velocities ``rail[3:]``), the wheels' loads summed
+    """The contact's part of the second half (:func:`_coupled_accelerations`): creepages, creep
+    forces and patch loads (:func:`_patch_loads`, the rail velocities ``rail[3:]``), the wheels' loads summed
     (:func:`_wheel_loads`), their generalised force on the vehicle ``TR^T`` into ``f_vehicle``,
     on the rail modes (:func:`~dynamics.track.kernels.load_rails`, the rows of ``rail_rows``) and
     the track's accelerations ``(f_rail - f_internal) / m`` into ``a_track``."""

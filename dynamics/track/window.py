@@ -97,22 +97,34 @@ class TrackWindow:
 
     def remap(self, x):
         """Track state ``x`` (n_dof,) on the window moved on by one shift, a new array."""
-        track, n, N, ns = self.track, self.track.n_modes, self.track.n_sleepers, self.shift_bays
-        out = np.zeros_like(x)
-        rail, new_rail = x[: len(self._maps) * n].reshape(-1, n), out[: len(self._maps) * n].reshape(-1, n)
-        for r, T in enumerate(self._maps):
-            np.matmul(T, rail[r], out=new_rail[r])
-        block = track._sleeper_block
-        out[block].reshape(5, N)[:, : N - ns] = x[block].reshape(5, N)[:, ns:]
+        out = np.array(x, dtype=float)
+        self._remap_in_place([out])
         return out
+
+    def _remap_in_place(self, states):
+        """:meth:`remap` of each track state of ``states`` in place; the rail rows that share a
+        projection, of every state, in one matrix product."""
+        track, n, N, ns = self.track, self.track.n_modes, self.track.n_sleepers, self.shift_bays
+        rows = len(self._maps)
+        rails = [x[: rows * n].reshape(rows, n) for x in states]
+        for T in {id(T): T for T in self._maps}.values():
+            same = [r for r, other in enumerate(self._maps) if other is T]
+            stacked = np.concatenate([rail[same] for rail in rails]).T  # (n, rows x states)
+            mapped = (T @ stacked).T
+            for i, rail in enumerate(rails):
+                rail[same] = mapped[i * len(same) : (i + 1) * len(same)]
+        block = track._sleeper_block
+        for x in states:
+            sleepers = x[block].reshape(5, N)
+            sleepers[:, : N - ns] = sleepers[:, ns:].copy()
+            sleepers[:, N - ns :] = 0.0
 
     def follow(self, rear, states):
         """Shift while the rear wheel at ``rear`` [m] lies ``rear_margin + shift`` or more past the
         window's left end, remapping each track state of ``states`` in place; True if it moved."""
         moved = False
         while rear - self.track.origin >= self.rear_margin + self.shift:
-            for x in states:
-                x[:] = self.remap(x)
+            self._remap_in_place(states)
             self.shifts += 1
             self.track.origin = self._origin + self.shifts * self.shift
             moved = True
