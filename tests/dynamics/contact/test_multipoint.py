@@ -125,6 +125,14 @@ def _largest_patch_change(position, load, reach=5e-4):
     return largest
 
 
+def _random_poses(s, rng, n):
+    """``n`` poses over eta0 +- 10 mm, +- 3 mrad relative roll, a displaced and rolled rail, the
+    deepest point 20-100 um into the rail (:func:`_placed`)."""
+    eta, roll = s["eta0"] + rng.uniform(-0.010, 0.010, n), rng.uniform(-0.003, 0.003, n)
+    rail = rng.uniform(-2e-3, 2e-3, n), rng.uniform(-1e-3, 1e-3, n), rng.uniform(-3e-3, 3e-3, n)
+    return _placed(s, eta, roll, rng.uniform(20e-6, 100e-6, n), rail)
+
+
 def test_random_poses_agree_with_the_exact_search(setup, contact):
     # 1000 poses over eta0 +- 10 mm, +- 3 mrad relative roll, a displaced and rolled rail, the
     # deepest point 20-100 um into the rail; reference: the spline-exact search of every minimum
@@ -136,11 +144,7 @@ def test_random_poses_agree_with_the_exact_search(setup, contact):
     # formed at the flange, which the search sees a little differently. Loaded-patch counts
     # (patches carrying more than 1 % of the load) agree at every pose.
     s = setup
-    rng = np.random.default_rng(2)
-    n = 1000
-    eta, roll = s["eta0"] + rng.uniform(-0.010, 0.010, n), rng.uniform(-0.003, 0.003, n)
-    rail = rng.uniform(-2e-3, 2e-3, n), rng.uniform(-1e-3, 1e-3, n), rng.uniform(-3e-3, 3e-3, n)
-    pose = _placed(s, eta, roll, rng.uniform(20e-6, 100e-6, n), rail)
+    pose = _random_poses(s, np.random.default_rng(2), 1000)
     reference = wheel_rail_contacts(s["wheel"], s["rail"], *pose, nominal_radius=s["r0"])
     want = _reference_loads(reference, pose[5], s["material"])
     state = contact.evaluate(*pose)
@@ -181,12 +185,8 @@ def test_patches_lie_at_the_stationary_points_of_the_spline_gap(setup, contact):
     # Brent's method to 1e-16 m. Measured: largest distance 4.5e-11 m, 99 % 2.1e-12 m (the
     # sampled parabolic refinement of the reference search: 2.7e-10 m, 99 % 9.9e-11 m)
     s = setup
-    rng = np.random.default_rng(7)
     n = 300
-    eta, roll = s["eta0"] + rng.uniform(-0.010, 0.010, n), rng.uniform(-0.003, 0.003, n)
-    rail_pose = rng.uniform(-2e-3, 2e-3, n), rng.uniform(-1e-3, 1e-3, n), rng.uniform(-3e-3, 3e-3, n)
-    placed = _placed(s, eta, roll, rng.uniform(20e-6, 100e-6, n), rail_pose)
-    pose = [np.broadcast_to(np.asarray(p, float), (n,)) for p in placed]
+    pose = [np.broadcast_to(np.asarray(p, float), (n,)) for p in _random_poses(s, np.random.default_rng(7), n)]
     state = contact.evaluate(*pose)
     load = state["normal_force"]
     distance = []
