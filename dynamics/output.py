@@ -18,7 +18,7 @@ from dynamics.stability import (
     ROUND_OFF_GROWTH_FACTOR,
     lateral_growth,
 )
-from dynamics.system import SIDE_SIGN
+from dynamics.system import SIDE_SIGN, _resultants
 from dynamics.vehicle import N_WHEELSETS
 from dynamics.wheelset import ElasticWheelset, RigidWheelset
 
@@ -254,8 +254,8 @@ def _wheel_rows(
     """The rows of :data:`WHEEL_QUANTITIES` into ``out`` (quantities, wheels): the patch sums of
     the normal force, the vertical and lateral (``-side F_y``) force and the creep forces, the rail
     displacements (lateral ``-side y``), the wheel's roll and yaw, the irregularity and radius
-    deviation, then the normal-force-weighted patch means of the fields ``means`` (the deepest
-    patch's value on a wheel without load: :meth:`ContactState.resultant`)."""
+    deviation, then the normal-force-weighted patch means of the fields ``means``
+    (:func:`~dynamics.system._resultants`)."""
     n_wheels, n_patches = normal_force.shape
     for k in range(n_wheels):
         total, vertical, lateral, fx, fy = 0.0, 0.0, 0.0, 0.0, 0.0
@@ -268,20 +268,7 @@ def _wheel_rows(
         out[0, k], out[1, k], out[2, k], out[3, k], out[4, k] = total, vertical, -side[k] * lateral, fx, fy
         out[5, k], out[6, k] = rail_vertical[k], -side[k] * rail_lateral[k]
         out[7, k], out[8, k], out[9, k], out[10, k] = rotation[k, 0], rotation[k, 2], irregularity[k], deviation[k]
-        deepest = 0
-        for j in range(n_patches):
-            if separation[k, j] < separation[k, deepest]:
-                deepest = j
-        for f in range(len(means)):
-            value = means[f][k, deepest]
-            if n_patches == 1:
-                value = means[f][k, 0]
-            elif total > 0.0:
-                value = 0.0
-                for j in range(n_patches):
-                    value += normal_force[k, j] * means[f][k, j]
-                value /= total
-            out[11 + f, k] = value
+    _resultants(means, normal_force, separation, out[11:])
 
 
 def variables(built, records):

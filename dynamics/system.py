@@ -392,10 +392,10 @@ def _damping_solve(wheel, rail, gram, damped, s, wheel_rates, rail_rates, wheel_
 
 @numba.njit(cache=True)
 def _resultants(values, weight, separation, out):
-    """``out[f, k]``: the patch values ``values[f, k, :]`` of wheel ``k`` averaged with the weights
+    """``out[f, k]``: the patch values ``values[f][k, :]`` of wheel ``k`` averaged with the weights
     ``weight[k, :]`` (normal forces), or, where they sum to zero, the value of the deepest patch
-    (smallest ``separation``, the first of equals): :meth:`ContactState.resultant` of many fields
-    at once."""
+    (smallest ``separation``, the first of equals); with one patch, its value: :meth:`ContactState.resultant`
+    of many fields at once (``values`` one array per field, stacked or a tuple)."""
     n_patches = weight.shape[1]
     for k in range(weight.shape[0]):
         total, deepest = 0.0, 0
@@ -403,14 +403,16 @@ def _resultants(values, weight, separation, out):
             total += weight[k, j]
             if separation[k, j] < separation[k, deepest]:
                 deepest = j
-        for f in range(values.shape[0]):
-            if total > 0.0:
+        for f in range(len(values)):
+            if n_patches == 1:
+                out[f, k] = values[f][k, 0]
+            elif total > 0.0:
                 value = 0.0
                 for j in range(n_patches):
-                    value += weight[k, j] * values[f, k, j]
+                    value += weight[k, j] * values[f][k, j]
                 out[f, k] = value / total
             else:
-                out[f, k] = values[f, k, deepest]
+                out[f, k] = values[f][k, deepest]
 
 
 @numba.njit(cache=True)
@@ -714,26 +716,13 @@ class ContactState:
     def resultant(self, name):
         """(8,): the patch quantity ``name`` averaged over each wheel's patches, weighted by their
         normal forces; a wheel without load takes the value of its deepest patch (smallest
-        separation). With one patch, that patch's value."""
-        value = getattr(self, name)
-        if value.shape[1] == 1:
-            return value[:, 0]
-        weight = self.normal_force
-        total = weight.sum(axis=1)
-        deepest = value[np.arange(value.shape[0]), np.argmin(self.separation, axis=1)]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            mean = (weight * value).sum(axis=1) / total
-        return np.where(total > 0.0, mean, deepest)
+        separation). With one patch, that patch's value (:func:`_resultants`)."""
+        return self.resultants((name,))[0]
 
     def resultants(self, names):
         """(len(names), 8): :meth:`resultant` of each patch quantity in ``names``, in one pass."""
         out = np.empty((len(names), self.normal_force.shape[0]))
-        if self.normal_force.shape[1] == 1:
-            for i, name in enumerate(names):
-                out[i] = getattr(self, name)[:, 0]
-            return out
-        values = np.array([getattr(self, name) for name in names])
-        _resultants(values, self.normal_force, self.separation, out)
+        _resultants(tuple(getattr(self, name) for name in names), self.normal_force, self.separation, out)
         return out
 
 
