@@ -5,11 +5,14 @@ and on the production track section (long enough for the case's lead-in and dura
 elastic wheelsets in the same run (the elastic modes come from a coarse FE solution of
 the configured wheelset), integrates ``--duration`` simulated seconds of each ``--repeat`` times
 and prints the median rate and each run's, the peak resident memory and where the time goes
-(cProfile, top functions), with the machine. Setup includes the compilation of the numba kernels
+(the compiled step's kernels timed one by one), with the machine. Setup includes the compilation of the numba kernels
 when their cache (``__pycache__``) is empty.
 
 ``--track-window 65 none`` compares the moving track section (``dynamics.track_window``, m) with
 the full-length one (the profile is of the last one).
+
+``--python-steps`` times each model also stepped from Python (``dynamics.simulate.run(...,
+compiled=False)``, every step a Python call) and prints the ratio of the compiled loop to it.
 
 ``--time-step`` runs the case at other steps than its configured one (several: compared in one
 run, under the same machine load); ``--explicit-time-step`` adds runs with the lateral creep
@@ -21,10 +24,8 @@ Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_dynamics.py [--duration 0.2]``,
 """
 
 import argparse
-import cProfile
 import os
 import platform
-import pstats
 import resource
 import time
 
@@ -32,24 +33,29 @@ import numpy as np
 from configured import CONFIG, REPOSITORY, parameter_path
 
 import dynamics.simulate
+from dynamics import stepping, system
+from dynamics.contact.multipoint import _evaluate_patches
 from dynamics.contact.profiles import load_profile
-from dynamics.integrate import integrate
+from dynamics.integrate import ZhaiIntegrator, integrate
 from dynamics.simulate import build, case_speed, run
 from dynamics.track import required_length
+from dynamics.track.kernels import shifted_sines, track_forces
 from fem.dataset import wheelset_modes_dataset
 from fem.wheelset import geometry_from_parameters, wheelset_modes
 from parameters import load_parameter_set
 
 
-def _explicit_integrate(acceleration, *args, implicit_damping, **kwargs):
-    """``integrate`` with the solver of the creep damping dropped: the damping stays explicit."""
+def _explicit_integrate(acceleration, *args, implicit_damping, advance, **kwargs):
+    """``integrate`` with the solver of the creep damping dropped: the damping stays explicit
+    (stepped in Python, the compiled loop steps the damping implicitly)."""
     return integrate(lambda t, u, v: acceleration(t, u, v)[0], *args, **kwargs)
 
 
-def measure(args, case, settings, values, wheel, rail, modes, model, dt, explicit):
+def measure(args, case, settings, values, wheel, rail, modes, model, dt, explicit, compiled=True):
     """Build the case at step ``dt`` and time ``args.repeat`` runs; print them, return the median
     rate [wall s per simulated s] and the built case. ``explicit``: the lateral creep damping
-    stepped explicitly; ``settings["track_window"]``: the moving section."""
+    stepped explicitly; ``settings["track_window"]``: the moving section; ``compiled=False``: every
+    step from Python (``dynamics.simulate.run``), the loop before the compiled steps."""
     start = time.perf_counter()
     built = build(
         args.case,
@@ -71,7 +77,7 @@ def measure(args, case, settings, values, wheel, rail, modes, model, dt, explici
         if explicit:
             dynamics.simulate.integrate = _explicit_integrate
         try:
-            run(built, settings)
+            run(built, settings, compiled=compiled)
         finally:
             dynamics.simulate.integrate = integrate
         walls.append(time.perf_counter() - start)
@@ -81,12 +87,98 @@ def measure(args, case, settings, values, wheel, rail, modes, model, dt, explici
     rate = wall / simulated
     window = f" (window, {built.window.shift:g} m shifts)" if built.window is not None else ""
     print(
-        f"\n{model}: {built.system.n_dof} DOFs, track {built.track.length:.0f} m{window}, dt {built.time_step:g} s"
+        f"\n{model}{'' if compiled else ', steps from Python'}: {built.system.n_dof} DOFs, "
+        f"track {built.track.length:.0f} m{window}, dt {built.time_step:g} s"
         f"{' (explicit creep damping)' if explicit else ''}, setup {setup:.1f} s; median {wall:.1f} s wall for "
         f"{simulated:.2f} s simulated = {rate:.1f} wall s per simulated s ({wall / steps * 1e6:.0f} us per step); "
         f"the {len(walls)} runs: {', '.join(f'{w / simulated:.1f}' for w in walls)} wall s per simulated s"
     )
     return rate, built
+
+
+def _per_call(function, repeat=2000):
+    """Median of 5 timings of ``repeat`` calls of ``function`` [us per call]."""
+    function()
+    times = []
+    for _ in range(5):
+        start = time.perf_counter()
+        for _ in range(repeat):
+            function()
+        times.append((time.perf_counter() - start) / repeat * 1e6)
+    return float(np.median(times))
+
+
+def kernel_times(built):
+    """Where a compiled step's time goes: its kernels timed one by one at the static equilibrium
+    plus 100 steps (:mod:`dynamics.stepping`), printed in us per call."""
+    s = built.system
+    held, implicit = built.frozen, built.creep_damping == "implicit"
+    solver = ZhaiIntegrator(
+        lambda t, u, v: s.acceleration_and_damping(t, u, v, held=held) if implicit else s.acceleration(t, u, v),
+        0.0, built.u0, built.v0, built.time_step, first_order=s.n_first_order, implicit_damping=implicit,
+        stiffness_filter=built.stiffness_filter, filter_damping=built.filter_damping,
+    )  # fmt: skip
+    loop = stepping.CompiledStepping(s, held, implicit)
+    loop(solver, 100)
+    kinematics, _, sampling, contact, coupled = loop.operands
+    work, raw, origin = loop.work, np.empty(s.n_dof), float(s.track.origin)
+    u, v, t = solver.u, solver.v, solver.t
+    geometry, h, spin_moment, TR, layout, track_operands, track_mass, vehicle_operands, maxwell = coupled
+    n_vehicle, n_rows, n_modes, block, n_sleepers = layout
+    n_rail = n_rows * n_modes
+    ut, vt = u[n_vehicle : n_vehicle + track_mass.size], v[n_vehicle : n_vehicle + track_mass.size]
+    forces = np.empty(track_mass.size)
+    x, irr, S, disp, rate, rail, pose, patches = (work[i] for i in (0, 1, 6, 7, 8, 9, 10, 11))
+    creepage, creep, arm, lever_y, force, moment = work[12:]
+    D, gain, held_dofs, _, inverse_mass, stepped_mass, amp_gram, amp_load = loop._solve
+    rails = (S, *sampling[2:5], amp_gram, amp_load)
+    r = raw.copy()
+
+    def track():
+        track_forces(
+            ut[:n_rail].reshape(n_rows, n_modes), vt[:n_rail].reshape(n_rows, n_modes),
+            ut[block:].reshape(-1, n_sleepers), vt[block:].reshape(-1, n_sleepers), *track_operands,
+            forces[:n_rail].reshape(n_rows, n_modes), forces[block:].reshape(-1, n_sleepers),
+        )  # fmt: skip
+
+    def second_pass():
+        system._coupled_accelerations(
+            system.SIDE_SIGN, disp, rate, patches, rail, irr[1], s.speed, s.geometry.nominal_radius, h, spin_moment,
+            TR, sampling[2], sampling[3], sampling[4], S, u, v, layout, track_operands, track_mass, vehicle_operands,
+            maxwell, creepage, creep, arm, lever_y, force, moment, raw,
+        )  # fmt: skip
+
+    def solve():
+        system._creep_damping_correction(
+            system.SIDE_SIGN, disp[:, 5], patches, lever_y, arm, creepage, s.speed, h, inverse_mass, TR,
+            stepped_mass, rails, 0.5 * built.time_step, r[:n_vehicle],
+            r[n_vehicle : n_vehicle + n_rail].reshape(n_rows, n_modes),
+        )  # fmt: skip
+
+    stepping._modal_acceleration(t, u, v, origin, loop.operands, work, raw)
+    loaded = (patches[system._NORMAL] > 0).sum(axis=1)
+    rows = [
+        (
+            "whole acceleration (_modal_acceleration)",
+            lambda: stepping._modal_acceleration(t, u, v, origin, loop.operands, work, raw),
+        ),
+        ("  sines of the rail modes", lambda: shifted_sines(x, origin, sampling[1], sampling[0], S)),
+        ("  contact search and patches", lambda: _evaluate_patches(pose.copy(), *contact[:4], patches)),
+        ("  second pass (track, contact loads, vehicle)", second_pass),
+        ("    of it the track forces", track),
+    ]
+    if implicit:
+        rows.append(("creep-damping solve", solve))
+    print(f"\nkernels at t = {t:.4f} s ({built.model}; loaded patches per wheel {loaded.tolist()}), us per call:")
+    for label, function in rows:
+        print(f"  {label:48s} {_per_call(function):7.1f}")
+    snapshot = solver.snapshot()
+
+    def steps():
+        solver.restore(snapshot)
+        loop(solver, 100)
+
+    print(f"  {'a step of the compiled loop (100 per call)':48s} {_per_call(steps, 20) / 100:7.1f}")
 
 
 def main():
@@ -108,6 +200,11 @@ def main():
         default=None,
         help="dynamics.track_window [m] of the runs, 'none' for the full-length section (several: compared); "
         "default the configured one",
+    )
+    parser.add_argument(
+        "--python-steps",
+        action="store_true",
+        help="also time every model stepped from Python (compiled=False) and print the compiled loop's ratio to it",
     )
     args = parser.parse_args()
     config = CONFIG
@@ -146,17 +243,21 @@ def main():
     for model in ("rigid", "elastic"):
         for window in windows:
             for dt, explicit in steps:
+                run_settings = dict(settings, track_window=window)
                 rates[model, dt, explicit, window], built = measure(
-                    args, case, dict(settings, track_window=window), values, wheel, rail, modes, model, dt, explicit
+                    args, case, run_settings, values, wheel, rail, modes, model, dt, explicit
                 )
+                if args.python_steps and not explicit:
+                    python_rate = measure(
+                        args, case, run_settings, values, wheel, rail, modes, model, dt, False, compiled=False
+                    )[0]
+                    print(
+                        f"{model}: compiled steps / steps from Python = "
+                        f"{rates[model, dt, explicit, window] / python_rate:.2f}"
+                    )
         if built.window is not None:  # the runs left the section moved on: back to where the state is
             built.window.reset()
-        profile = cProfile.Profile()
-        profile.enable()
-        for k in range(2000):  # where the time goes: the acceleration function, profiled
-            built.system.acceleration_and_damping(k * built.time_step, built.u0, built.v0)[1](built.v0.copy(), 1e-5)
-        profile.disable()
-        pstats.Stats(profile).sort_stats("tottime").print_stats(8)
+        kernel_times(built)
     for window in windows:
         for dt, explicit in steps:
             key = ("rigid", dt, explicit, window), ("elastic", dt, explicit, window)

@@ -169,6 +169,15 @@ class HarmonicIrregularity:
         self._profile_into(s, out[:2] if self.direction == "vertical" else out[2:])
         return tuple(out)
 
+    def kernel_operands(self):
+        """The arguments of :func:`at_rails_kernel` for this irregularity (a compiled caller's
+        :meth:`at_rails`)."""
+        parameters = np.array(
+            [self.amplitude, 2 * np.pi / self.wavelength, self.lead_in, self.ramp_length, self.shape == "cosine",
+             self.direction == "lateral"], dtype=float,
+        )  # fmt: skip
+        return _HARMONIC, parameters, _NO_BREAKS, _NO_COEFFICIENTS
+
 
 # --------------------------------------------------------------------------------------------
 # Sampled irregularities (random realisations and files), cubic-spline interpolation
@@ -198,6 +207,30 @@ def _piecewise_at_rails(breaks, coefficients, s, right, out):
                 value = value + coefficients[order - k - 1, i, column] * power
                 power *= d
             out[q, p] = value
+    return True
+
+
+_HARMONIC, _PIECEWISE = 0, 1  # kinds of at_rails_kernel
+_NO_PARAMETERS, _NO_BREAKS, _NO_COEFFICIENTS = np.empty(0), np.empty(0), np.empty((0, 0, 8))
+
+
+@numba.njit(cache=True)
+def at_rails_kernel(operands, s, right, out):
+    """``at_rails`` in compiled code: ``(z, dz_ds, y, dy_ds)`` of each point ``s[p]`` on its rail
+    (``right[p]``) into ``out`` (4, points) for the ``kernel_operands()`` of an irregularity,
+    ``(kind, parameters, breaks, coefficients)``: the closed form of :class:`HarmonicIrregularity`
+    (:func:`_harmonic_profile` with ``parameters`` = amplitude, wavenumber, lead-in, ramp length,
+    cosine, lateral) or the piecewise polynomials of :class:`SampledIrregularity`
+    (:func:`_piecewise_at_rails`). Returns False, ``out`` incomplete, where a point lies outside
+    the sampled range."""
+    kind, parameters, breaks, coefficients = operands
+    if kind == _PIECEWISE:
+        return _piecewise_at_rails(breaks, coefficients, s, right, out)
+    out[:] = 0.0
+    first = 2 if parameters[5] != 0.0 else 0
+    _harmonic_profile(
+        s, parameters[0], parameters[1], parameters[2], parameters[3], parameters[4] != 0.0, out[first : first + 2]
+    )
     return True
 
 
@@ -277,6 +310,11 @@ class SampledIrregularity:
         if not _piecewise_at_rails(self._breaks, self._coefficients, s.ravel(), right.ravel(), out.reshape(4, -1)):
             self._evaluate(s)  # raises, naming the range
         return out[0], out[1], out[2], out[3]
+
+    def kernel_operands(self):
+        """The arguments of :func:`at_rails_kernel` for this irregularity (a compiled caller's
+        :meth:`at_rails`)."""
+        return _PIECEWISE, _NO_PARAMETERS, self._breaks, self._coefficients
 
 
 def _periodic_series(amplitude, harmonic, phase, n_grid):

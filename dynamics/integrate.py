@@ -652,6 +652,7 @@ def integrate(
     remap=None,
     stiffness_filter=None,
     filter_damping=None,
+    advance=None,
 ):
     """Integrate ``u'' = acceleration(t, u, u')`` over ``t_span`` with Zhai's method.
 
@@ -708,6 +709,12 @@ def integrate(
         docstring); ``omega_max`` is then that of the filtered system.
     filter_damping : array_like (n,), optional
         The filtered DOFs' numerical damping rates (:func:`filtered_damping_rate`).
+    advance : callable, optional
+        ``advance(solver, k)``: ``k`` calls of ``solver.step()`` (:class:`ZhaiIntegrator`) with the
+        same numbers in one call (a compiled loop, :class:`dynamics.stepping.CompiledStepping`),
+        called for the steps up to the next check; it stores the samples of the stored steps among
+        them itself, ``callback`` is called at step 0 only and ``save`` must be empty. The replay
+        after a failed check steps one by one.
 
     Returns
     -------
@@ -739,6 +746,8 @@ def integrate(
         raise ValueError(f"save: unknown quantities {sorted(unknown)}; expected a subset of ('u', 'v', 'a')")
     if max_displacement is not None and not np.all(np.asarray(max_displacement) > 0):
         raise ValueError(f"max_displacement must be positive, got {max_displacement}")
+    if advance is not None and save:
+        raise ValueError(f"save must be empty with advance (which stores its samples itself), got {tuple(save)}")
     if omega_max is not None:
         check_time_step(dt, omega_max, psi, phi)
     solver = ZhaiIntegrator(
@@ -764,15 +773,23 @@ def integrate(
 
     record(0)
     good = solver.snapshot()
-    update_every = max(1, n_steps // 1000)
+    update_every, next_update = max(1, n_steps // 1000), 0
+    n = 0
     # overflow and invalid operations are not warned about: the checks below report them
     with (
         np.errstate(over="ignore", invalid="ignore"),
         tqdm(total=t1 - t0, unit="s", desc="simulated time", disable=not progress) as bar,
     ):
-        for n in range(1, n_steps + 1):
-            solver.step()
-            if n % check_every == 0 or n == n_steps:
+        while n < n_steps:
+            if advance is None:
+                solver.step()
+                n += 1
+            else:  # up to the next check in one call, storing its samples
+                target = min(n_steps, (n // check_every + 1) * check_every)
+                advance(solver, target - n)
+                n = target
+            checked = n % check_every == 0 or n == n_steps
+            if checked:
                 if _find_bad_value(solver, max_displacement) is not None:
                     detected = solver.snapshot()
                     solver.restore(good)
@@ -783,11 +800,13 @@ def integrate(
                             _raise_instability(solver, bad, dof_names, max_displacement)
                     solver.restore(detected)  # replay did not reproduce: report the detection
                     _raise_instability(solver, _find_bad_value(solver, max_displacement), dof_names, max_displacement)
+            if advance is None and n % stride == 0:
+                record(n // stride)
+            if checked:  # a sample at a check is of the state before the remap
                 if remap is not None:
                     remap(solver.t, solver.u, solver.v, solver.a, solver.a_prev)
                 good = solver.snapshot()
-            if n % stride == 0:
-                record(n // stride)
-            if n % update_every == 0 or n == n_steps:
+            if n >= next_update or n == n_steps:
                 bar.update(solver.t - t0 - bar.n)
+                next_update = n + update_every
     return ZhaiResult(t=t_out, u=stores.get("u"), v=stores.get("v"), a=stores.get("a"), n_steps=n_steps, dt=dt)

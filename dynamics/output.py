@@ -11,6 +11,7 @@ import numba
 import numpy as np
 import xarray as xr
 
+from dynamics.contact.model import _FIELDS
 from dynamics.stability import (
     GROWTH_FACTOR,
     GROWTH_RATE_LIMIT,
@@ -18,7 +19,7 @@ from dynamics.stability import (
     ROUND_OFF_GROWTH_FACTOR,
     lateral_growth,
 )
-from dynamics.system import SIDE_SIGN, _resultants
+from dynamics.system import _NORMAL, _WHEEL_Y, N_WHEELS, SIDE_SIGN, _patch_loads, _resultants
 from dynamics.vehicle import N_WHEELSETS
 from dynamics.wheelset import ElasticWheelset, RigidWheelset
 
@@ -51,13 +52,25 @@ class Records:
 
     def append(self, sample):
         if self.arrays is None:
-            self.arrays = {
-                k: np.empty((self.capacity,) + np.shape(v), dtype="float64" if k == "time" else self.dtype)
-                for k, v in sample.items()
-            }
+            self._allocate({k: np.shape(v) for k, v in sample.items()})
         for name, value in sample.items():
             self.arrays[name][self.count] = value
         self.count += 1
+
+    def extend(self, samples):
+        """Append several samples at once: ``samples`` maps each quantity to its values (n, ...)."""
+        if self.arrays is None:
+            self._allocate({k: np.shape(v)[1:] for k, v in samples.items()})
+        n = len(samples["time"])
+        for name, values in samples.items():
+            self.arrays[name][self.count : self.count + n] = values
+        self.count += n
+
+    def _allocate(self, shapes):
+        self.arrays = {
+            k: np.empty((self.capacity,) + shape, dtype="float64" if k == "time" else self.dtype)
+            for k, shape in shapes.items()
+        }
 
     def __len__(self):
         return self.count
@@ -113,6 +126,16 @@ class SpooledRecords(Records):
         super().append(sample)
         if self.count == self.capacity:
             self._flush()
+
+    def extend(self, samples):
+        """Append several samples, written out a block at a time."""
+        n, done = len(samples["time"]), 0
+        while done < n:
+            part = min(n - done, self.capacity - self.count)
+            super().extend({k: v[done : done + part] for k, v in samples.items()})
+            done += part
+            if self.count == self.capacity:
+                self._flush()
 
     def __len__(self):
         return self.written + self.count
@@ -193,12 +216,13 @@ def sample(system, t, u, v, posed=None):
     and with more than one patch per wheel the patches' own normal forces and contact positions.
     ``posed``: the poses and patches of the step's acceleration at the same positions
     (:meth:`CoupledSystem.posed_at`), kept."""
-    c = system.contact_state(t, u, v, posed=posed)
-    wheels = np.empty((len(WHEEL_QUANTITIES), c.normal_force.shape[0]))
-    _wheel_rows(
-        SIDE_SIGN, c.force, c.normal_force, c.creep_force_longitudinal, c.creep_force_lateral, c.rail_vertical,
-        c.rail_lateral, c.wheel_rotation, c.irregularity_vertical, c.radius_deviation,
-        tuple(getattr(c, name) for name in _RECORD_MEANS), c.separation, wheels,
+    posed = system.posed_state(t, u, v, posed)
+    g = system.geometry
+    P = system.n_patches
+    wheels, patches = np.empty((len(WHEEL_QUANTITIES), N_WHEELS)), np.empty((2, N_WHEELS, P))
+    _sample_rows(
+        SIDE_SIGN, posed.disp, posed.rate, posed.contact, posed.rail, posed.dz_seen, system.speed, g.nominal_radius,
+        g.head_height, system.contact.spin_moment, posed.z_irr, posed.deviation, _MEAN_ROWS, wheels, patches,
     )  # fmt: skip
     rec = dict(
         time=t,
@@ -207,9 +231,8 @@ def sample(system, t, u, v, posed=None):
         vehicle=u[system.vehicle_slice].copy(),
         yaw_damper_force=system.vehicle.maxwell_forces(v[system.maxwell_slice]),
     )
-    if system.n_patches > 1:
-        rec["patch_normal_force"] = c.normal_force.copy()
-        rec["patch_wheel_contact_y"] = np.where(c.normal_force > 0.0, c.wheel_contact_y, np.nan)
+    if P > 1:
+        rec["patch_normal_force"], rec["patch_wheel_contact_y"] = patches
     return rec
 
 
@@ -225,6 +248,10 @@ PATCH_RESULTANTS = (
 """Per-wheel output quantities that are normal-force-weighted means over the contact patches."""
 
 _RECORD_MEANS = PATCH_RESULTANTS + ("a", "b")  # the contact fields of the patch means, semi-axes last
+_CREEPAGES = ("creepage_longitudinal", "creepage_lateral", "creepage_spin")
+# rows of the patch means among the contact model's fields followed by the three creepages
+_MEAN_ROWS = np.array([(_FIELDS + _CREEPAGES).index(name) for name in _RECORD_MEANS])
+_SEPARATION = _FIELDS.index("separation")
 
 WHEEL_QUANTITIES = (
     "normal_force",
@@ -269,6 +296,38 @@ def _wheel_rows(
         out[5, k], out[6, k] = rail_vertical[k], -side[k] * rail_lateral[k]
         out[7, k], out[8, k], out[9, k], out[10, k] = rotation[k, 0], rotation[k, 2], irregularity[k], deviation[k]
     _resultants(means, normal_force, separation, out[11:])
+
+
+@numba.njit(cache=True)
+def _sample_rows(
+    side, disp, rate, contact, rail, vertical_slope, speed, nominal_radius, head_height, spin_moment, irregularity,
+    deviation, mean_rows, out, patches,
+):  # fmt: skip
+    """A sample's :data:`WHEEL_QUANTITIES` into ``out`` (quantities, wheels) from the poses and patches
+    of a :data:`~dynamics.system.Posed`: the creepages and loads of every patch
+    (:func:`~dynamics.system._patch_loads`, as :meth:`CoupledSystem.contact_state`), then
+    :func:`_wheel_rows` with the patch means of the rows ``mean_rows`` of the contact fields followed
+    by the creepages; into ``patches`` (2, wheels, patches) the patches' normal forces and their
+    contact positions on the wheel (NaN where unloaded)."""
+    n_wheels, n_patches, n_fields = side.size, contact.shape[2], contact.shape[0]
+    fields = np.empty((n_fields + 3, n_wheels, n_patches))
+    fields[:n_fields] = contact
+    creep, lever_y = np.empty((3, n_wheels, n_patches)), np.empty((n_wheels, n_patches))
+    loads = np.empty((3, n_wheels, n_patches, 3))  # arms, forces and moments
+    arm, force, moment = loads[0], loads[1], loads[2]
+    _patch_loads(
+        side, disp, rate, contact, rail[3:], vertical_slope, speed, nominal_radius, head_height, spin_moment,
+        fields[n_fields:], creep, arm, lever_y, force, moment,
+    )  # fmt: skip
+    normal = contact[_NORMAL]
+    _wheel_rows(
+        side, force, normal, creep[0], creep[1], rail[0], rail[1], disp[:, 3:], irregularity, deviation,
+        fields[mean_rows], contact[_SEPARATION], out,
+    )  # fmt: skip
+    for k in range(n_wheels):
+        for j in range(n_patches):
+            patches[0, k, j] = normal[k, j]
+            patches[1, k, j] = contact[_WHEEL_Y, k, j] if normal[k, j] > 0.0 else np.nan
 
 
 def variables(built, records):

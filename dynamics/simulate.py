@@ -35,6 +35,7 @@ from dynamics.integrate import (
 )
 from dynamics.output import OUTPUT_DTYPES, Records, SpooledRecords, modal_mask, sample
 from dynamics.stability import lateral_growth
+from dynamics.stepping import CompiledStepping
 from dynamics.system import CoupledSystem, RailGeometry
 from dynamics.track import Track, TrackWindow, n_sleepers_for_length, required_length, window_size
 from dynamics.track.window import DEFAULT_SHIFT
@@ -705,8 +706,12 @@ def build(
     )
 
 
-def run(built, settings, *, progress=False, path=None):
+def run(built, settings, *, progress=False, path=None, compiled=True):
     """Integrate a built case and return its output dataset (:mod:`dynamics.output`).
+
+    The steps between two samples run in one compiled loop where the system allows
+    (:class:`dynamics.stepping.CompiledStepping`); ``compiled=False`` steps in Python, the same
+    numbers (the reference of the compiled loop).
 
     With ``path``, the samples are written to that NetCDF file as the run goes
     (:class:`dynamics.output.SpooledRecords`) and the dataset returned is opened from it: the run's
@@ -768,6 +773,9 @@ def run(built, settings, *, progress=False, path=None):
                 system.forget_posed()
             return moved
 
+    advance = None
+    if compiled and CompiledStepping.applies(system):  # the samples from step n_lead on, in the loop
+        advance = CompiledStepping(system, frozen, implicit, records, stride, max(n_lead, stride))
     try:
         integrate(
             acceleration,
@@ -787,6 +795,7 @@ def run(built, settings, *, progress=False, path=None):
             remap=remap,
             stiffness_filter=built.stiffness_filter,
             filter_damping=built.filter_damping,
+            advance=advance,
         )
     except ContactTableExit as exc:
         message = _contact_exit_message(failure, records.lateral_history(), exc)

@@ -813,7 +813,7 @@ class CoupledSystem:
         self._geometry = np.array([g.wheel_lateral, g.nominal_radius, g.rail_lateral, g.rail_vertical, g.head_height])
         self._compliance = np.empty(0) if compliance is None else np.full(N_WHEELS, float(compliance))
         self.wheelset_lateral_dofs = [vehicle.dof(f"wheelset_{i + 1}.lateral") for i in range(N_WHEELSETS)]
-        self.spin_dofs = [vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)]
+        self.spin_dofs = np.array([vehicle.dof(f"wheelset_{i + 1}.spin") for i in range(N_WHEELSETS)])
         self._inverse_mass = None  # (held key, inverse mass, masses) of _stepped_inverse_mass
         # the empty sampling of a rigid track for _creep_damping_correction
         empty, rows = np.empty((0, 0)), np.empty((3, 0), dtype=np.int64)
@@ -973,6 +973,14 @@ class CoupledSystem:
         remap of the track window)."""
         self._last_posed = None
 
+    def posed_state(self, t, u, v, posed=None, vertical_offset=0.0, hertz_only=False):
+        """The :data:`Posed` of state ``(u, v)`` at time ``t``: ``posed`` (the :meth:`posed_at` of the
+        same time and positions) with the rates at ``v`` (:meth:`_moved_contact`), else evaluated
+        anew (:meth:`_posed_contact`, arguments as :meth:`contact_state`)."""
+        if posed is None:
+            return self._posed_contact(t, u, v, vertical_offset, hertz_only)
+        return self._moved_contact(posed, u, v)
+
     def contact_state(self, t, u, v, vertical_offset=0.0, hertz_only=False, posed=None):
         """All contact quantities of the eight wheels at state ``(u, v)``, a :class:`ContactState`.
 
@@ -982,10 +990,7 @@ class CoupledSystem:
         patches are kept and only the velocity-dependent parts evaluated anew.
         """
         g = self.geometry
-        if posed is None:
-            posed = self._posed_contact(t, u, v, vertical_offset, hertz_only)
-        else:
-            posed = self._moved_contact(posed, u, v)
+        posed = self.posed_state(t, u, v, posed, vertical_offset, hertz_only)
         _, x, _, disp, rate, rail, z_irr, _, dz_seen, deviation, contact = posed
         P = self.n_patches
         creepage, creep, lever_y = np.empty((3, N_WHEELS, P)), np.empty((3, N_WHEELS, P)), np.empty((N_WHEELS, P))

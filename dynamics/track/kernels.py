@@ -133,13 +133,24 @@ def shifted_sines(x, origin, scale, length, out):
 
 @numba.njit(cache=True)
 def rotated_sines(theta, out):
-    """``out[p, k - 1] = sin(k theta[p])`` for k = 1 ... out.shape[1] by rotations (see :meth:`Track._sines`)."""
-    c1, s1 = np.cos(theta), np.sin(theta)
+    """``out[p, k - 1] = sin(k theta[p])`` for k = 1 ... out.shape[1] by rotations (see :meth:`Track._sines`);
+    a point at the angle of the point before it (the other wheel of a wheelset) copies its row."""
+    distinct = np.empty(theta.size, np.int64)
+    n = 0
+    for p in range(theta.size):
+        if p == 0 or theta[p] != theta[p - 1]:
+            distinct[n] = p
+            n += 1
+    distinct = distinct[:n]
+    c1, s1 = np.cos(theta[distinct]), np.sin(theta[distinct])
     c, s = c1.copy(), s1.copy()
     for k in range(out.shape[1]):
-        for p in range(theta.size):
-            out[p, k] = s[p]
-            s[p], c[p] = s[p] * c1[p] + c[p] * s1[p], c[p] * c1[p] - s[p] * s1[p]
+        for i in range(n):
+            out[distinct[i], k] = s[i]
+            s[i], c[i] = s[i] * c1[i] + c[i] * s1[i], c[i] * c1[i] - s[i] * s1[i]
+    for p in range(1, theta.size):
+        if theta[p] == theta[p - 1]:
+            out[p] = out[p - 1]
 
 
 @numba.njit(cache=True, fastmath={"reassoc", "contract"})  # vectorised sums; NaN and inf kept
