@@ -709,9 +709,9 @@ def build(
 def run(built, settings, *, progress=False, path=None, compiled=True):
     """Integrate a built case and return its output dataset (:mod:`dynamics.output`).
 
-    The steps between two samples run in one compiled loop where the system allows
-    (:class:`dynamics.stepping.CompiledStepping`); ``compiled=False`` steps in Python, the same
-    numbers (the reference of the compiled loop).
+    The steps between two of the integrator's checks, and their samples, run in one compiled call
+    where the system allows (:class:`dynamics.stepping.CompiledStepping`); ``compiled=False`` steps
+    and samples in Python, the same numbers (the reference of the compiled loop).
 
     With ``path``, the samples are written to that NetCDF file as the run goes
     (:class:`dynamics.output.SpooledRecords`) and the dataset returned is opened from it: the run's
