@@ -2,12 +2,13 @@
 
 Reads what a finished ``snakemake`` run leaves in its results folder: the ``benchmark:`` file of
 every job (``results/benchmarks/<rule>/...tsv``, Snakemake's wall seconds ``s``) and the logs of
-the coupled runs and wear blocks (``results/logs/simulate_coupled/<case>/<model>.log``: "built in",
-"integrated ... s in ... s wall"; ``results/logs/wear_block/<case>/<block>.log``: "... s simulated
-in ... s wall"). Prints per rule the jobs, their total and largest wall time; for the coupled runs
-the simulated seconds, the time integrating and building and the rest (starting Python, loading the
-kernels, writing the files), and the spread of their wall seconds per simulated second; for the
-wear blocks the time in their coupled runs. The sum over the jobs, halved, is the run's wall time
+the coupled runs and wear blocks (``results/logs/simulate_*/``, one log per job of
+simulate_coupled or of a series rule: "built in", "integrated ... s in ... s wall" per run;
+``results/logs/wear_block/<case>/<block>.log``: "... s simulated in ... s wall"). Prints per rule
+the jobs, their total and largest wall time; for the coupled runs the simulated seconds, the time
+integrating and building and the rest (starting Python, loading the kernels, writing the files),
+and the spread of their wall seconds per simulated second; for the wear blocks the time in their
+coupled runs. The sum over the jobs, halved, is the run's wall time
 on two cores where both stay busy.
 
 Run after a full reproduction: ``python benchmarks/bench_pipeline.py [results folder]`` (default
@@ -37,10 +38,17 @@ def job_times(results):
     return times
 
 
-def log_values(folder, pattern):
-    """The groups of ``pattern`` (floats) in every line of the logs under ``folder`` that matches it."""
+def log_files(logs, rule):
+    """The log files of a rule's jobs: ``<logs>/<rule>.log`` of a job without wildcards, else those
+    under ``<logs>/<rule>/``."""
+    single = logs / f"{rule}.log"
+    return [single] if single.is_file() else sorted((logs / rule).rglob("*.log"))
+
+
+def log_values(paths, pattern):
+    """The groups of ``pattern`` (floats) in every line of the log files ``paths`` that matches it."""
     found = []
-    for path in sorted(folder.rglob("*.log")):
+    for path in paths:
         for line in path.read_text().splitlines():
             match = pattern.search(line)
             if match:
@@ -60,9 +68,10 @@ def main():
     for rule, t in sorted(times.items(), key=lambda item: -sum(item[1])):
         print(f"  {rule:40s} {len(t):4d} jobs {sum(t):8.1f} s, largest {max(t):6.1f} s")
     logs = args.results / "logs"
-    coupled = sum(times.get("simulate_coupled", []))
-    built = log_values(logs / "simulate_coupled", BUILT)
-    integrated = log_values(logs / "simulate_coupled", INTEGRATED)
+    rules = sorted(rule for rule in times if rule.startswith("simulate_"))
+    coupled = sum(sum(times[rule]) for rule in rules)
+    files = [path for rule in rules for path in log_files(logs, rule)]
+    built, integrated = log_values(files, BUILT), log_values(files, INTEGRATED)
     if len(integrated):
         rate = integrated[:, 1] / integrated[:, 0]
         building, integrating = built[:, 0].sum(), integrated[:, 1].sum()
@@ -76,7 +85,7 @@ def main():
                 np.median(rate), *np.percentile(rate, [10, 90]), rate.max()
             )
         )
-    wear = log_values(logs / "wear_block", WEAR_RUN)
+    wear = log_values(log_files(logs, "wear_block"), WEAR_RUN)
     if len(wear):
         print(
             f"wear blocks: {sum(times.get('wear_block', [])):.1f} s in all, {wear[:, 1].sum():.1f} s of it in their "

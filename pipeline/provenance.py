@@ -9,6 +9,7 @@ the rule's ``params: library``), where the script is found under the working dir
 """
 
 import datetime
+import functools
 import hashlib
 import json
 import subprocess
@@ -47,6 +48,13 @@ def file_hash(path):
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+@functools.cache
+def _library_digest(script, root):
+    """:func:`pipeline.source.library_sha256` of a rule's script, once per process: a series rule
+    records it in each of its runs, and the sources do not change while a rule runs."""
+    return library_sha256(script, root=root)
+
+
 def add_provenance(ds, *, rule, title, config, references=(), inputs=(), script=None):
     """Return ``ds`` with the global provenance attributes set.
 
@@ -72,7 +80,7 @@ def add_provenance(ds, *, rule, title, config, references=(), inputs=(), script=
     )
     path = Path("workflow", "scripts", f"{script or rule}.py")
     if path.is_file():
-        ds.attrs["library_sha256"] = library_sha256(path, root=Path.cwd())
+        ds.attrs["library_sha256"] = _library_digest(path, Path.cwd())
     if inputs:
         ds.attrs["input_sha256"] = "; ".join(f"{Path(p).name}:{file_hash(p)}" for p in inputs)
     return ds

@@ -420,7 +420,7 @@ def test_dry_run_names_an_analysis_case_that_is_not_simulated(tmp_path):
     text = (REPOSITORY / "workflow" / "config" / "config.yaml").read_text()
     marker = "cases: [harmonic_v200, harmonic_v300, harmonic_v400, harmonic_v500, resonance_v500]"
     assert marker in text
-    config.write_text(text.replace(marker, "cases: [harmonic_v200, harmonic_v600]"))
+    config.write_text(text.replace(marker, "cases: [harmonic_v200, harmonic_v600]", 1))  # analysis.harmonic.cases
     # the repository's Snakefile with absolute paths, plus the analysis rules if not yet included
     text = (REPOSITORY / "Snakefile").read_text().replace('"workflow/', f'"{REPOSITORY}/workflow/')
     if "rules/analysis.smk" not in text:

@@ -27,7 +27,7 @@ from tests.workflow.test_report import (
     write_run,
     write_study_tree,
 )
-from tests.workflow.test_reruns import COMPUTE, scheduled, snakemake, workflow_copy
+from tests.workflow.test_reruns import COMPUTE, scheduled, scheduled_runs, snakemake, workflow_copy
 
 analyse_harmonic = load_script("analyse_harmonic")
 build_archive = load_script("build_archive")
@@ -240,7 +240,7 @@ def test_use_archive_schedules_no_fe_or_dynamics_job(archived_workflow):
     )
     floor = 3 * len(analysis["decomposition"]["cases"])
     expected = 2 * runs + floor + 2 * len(analysis["variants"]["variants"])
-    assert jobs.get("simulate_coupled") == expected and "compute_track_modes" in jobs
+    assert scheduled_runs(jobs, CONFIG) == expected and "compute_track_modes" in jobs
 
 
 def test_checksum_mismatch_names_the_file(archived_workflow, tmp_path):

@@ -114,11 +114,11 @@ def test_white_noise_ensemble_seeds_are_checked_before_any_job(tmp_path):
 
 
 def test_a_white_noise_realisation_is_a_run_only_for_a_seed_of_the_ensemble(tmp_path):
-    # the realisation of a listed seed is scheduled as its own run; another seed is no case (the
+    # the realisation of a listed seed is scheduled as a run of its ensemble's series; another seed is no case (the
     # analysis checks each run's recorded seed against the list: tests/workflow/test_analysis.py)
     run = snakemake("results/dynamics/white_noise_v300-seed20130299/rigid.nc", "-n", "--forceall")
     assert run.returncode == 0, run.stdout + run.stderr
-    assert re.search(r"\bsimulate_coupled\b", run.stdout)
+    assert re.search(r"\bsimulate_realisations\b", run.stdout)
     run = snakemake("results/dynamics/white_noise_v300-seed1/rigid.nc", "-n", "--forceall")
     assert run.returncode != 0
     assert "unknown simulation case 'white_noise_v300-seed1'" in run.stdout + run.stderr

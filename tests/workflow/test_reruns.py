@@ -61,6 +61,43 @@ def scheduled(run):
     return jobs
 
 
+def scheduled_runs(jobs, config):
+    """Coupled runs under results/dynamics/ (the sensitivity's aside) that the jobs of a dry run
+    make: one per job of simulate_coupled, several per job of a series rule
+    (workflow/rules/dynamics.smk)."""
+    per_job = {
+        "simulate_coupled": 1,
+        "simulate_case_models": 5,  # rigid, elastic, elastic_qs and the stiff pair
+        "simulate_realisations": len(config["analysis"]["white_noise"]["ensemble"]["seeds"]),
+        "simulate_sweep": len(config["sweep"]["speeds_kmh"]),
+        "simulate_variants": len(config["analysis"]["variants"]["variants"]),
+    }
+    return sum(jobs.get(rule, 0) * runs for rule, runs in per_job.items())
+
+
+def study_runs(config):
+    """The study's coupled runs: RW and EW of every case, sweep speed and further white-noise
+    realisation, EW-qs and the stiff pair of the decomposition cases, EW and EW-qs of each model
+    variant."""
+    white_noise = config["analysis"]["white_noise"]
+    realisations = len(white_noise["cases"]) * (len(white_noise["ensemble"]["seeds"]) - 1)
+    return (
+        2 * (len(config["cases"]) + len(config["sweep"]["speeds_kmh"]) + realisations)
+        + 3 * len(config["analysis"]["decomposition"]["cases"])
+        + 2 * len(config["analysis"]["variants"]["variants"])
+    )
+
+
+def assert_series_jobs(jobs, config):
+    """Every run of the study is a job of a series rule: one per decomposition case, per
+    white-noise case and model, per model of the sweep and of the variants; none of
+    simulate_coupled."""
+    assert jobs.get("simulate_case_models") == len(config["analysis"]["decomposition"]["cases"]), jobs
+    assert jobs.get("simulate_realisations") == 2 * len(config["analysis"]["white_noise"]["cases"]), jobs
+    assert jobs.get("simulate_sweep") == 2 and jobs.get("simulate_variants") == 2, jobs
+    assert "simulate_coupled" not in jobs, jobs
+
+
 @pytest.fixture(scope="module")
 def touched(tmp_path_factory):
     """A workflow copy whose outputs all exist and are up to date with recorded metadata."""
@@ -96,17 +133,9 @@ def test_dynamics_setting_reruns_the_simulations(touched, tmp_path):
     # the converse: the output step is a param of every run (study cases and speed sweep,
     # rigid and elastic)
     config = yaml.safe_load((REPOSITORY / "workflow" / "config" / "config.yaml").read_text())
-    # RW and EW of every case, sweep speed and further white-noise realisation, and EW-qs and the
-    # stiff pair of the decomposition cases
-    white_noise = config["analysis"]["white_noise"]
-    realisations = len(white_noise["cases"]) * (len(white_noise["ensemble"]["seeds"]) - 1)
-    runs = (
-        2 * (len(config["cases"]) + len(config["sweep"]["speeds_kmh"]) + realisations)
-        + 3 * len(config["analysis"]["decomposition"]["cases"])
-        + 2 * len(config["analysis"]["variants"]["variants"])  # EW and EW-qs of each model variant
-    )
     jobs = scheduled(with_override(touched, tmp_path, "dynamics:\n  output_step: 5.0e-4\n"))
-    assert jobs.get("simulate_coupled") == runs and "compute_wheelset_modes" not in jobs
+    assert scheduled_runs(jobs, config) == study_runs(config) and "compute_wheelset_modes" not in jobs
+    assert_series_jobs(jobs, config)
     assert {"analyse_harmonic", "analyse_white_noise", "build_report"} <= set(jobs)
 
 
@@ -132,10 +161,11 @@ def test_slurm_profile_dry_run(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     blocks = run.stdout.split("\nrule ")
     profile = yaml.safe_load((root / "workflow/profiles/slurm/config.yaml").read_text())
-    simulate = next(b for b in blocks if b.startswith("simulate_coupled:"))
-    wanted = profile["set-resources"]["simulate_coupled"]
-    assert f"mem_mb={wanted['mem_mb']}," in simulate and f"runtime={wanted['runtime']}," in simulate
-    assert "cpus_per_task=1" in simulate
+    for rule in ("simulate_case_models", "simulate_realisations", "simulate_sweep", "simulate_variants"):
+        simulate = next(b for b in blocks if b.startswith(f"{rule}:"))
+        wanted = profile["set-resources"][rule]
+        assert f"mem_mb={wanted['mem_mb']}," in simulate and f"runtime={wanted['runtime']}," in simulate, rule
+        assert "cpus_per_task=1" in simulate
     plot = next(b for b in blocks if b.startswith("plot_fig03_wheelset_bending:"))
     default = profile["default-resources"]
     assert f"mem_mb={default['mem_mb']}," in plot and f"runtime={default['runtime']}," in plot
@@ -159,19 +189,11 @@ def edited(touched):
 
 def test_track_library_edit_reruns_the_simulations_not_the_fe_stage(touched, edited):
     config = yaml.safe_load((REPOSITORY / "workflow" / "config" / "config.yaml").read_text())
-    # RW and EW of every case, sweep speed and further white-noise realisation, and EW-qs and the
-    # stiff pair of the decomposition cases
-    white_noise = config["analysis"]["white_noise"]
-    realisations = len(white_noise["cases"]) * (len(white_noise["ensemble"]["seeds"]) - 1)
-    runs = (
-        2 * (len(config["cases"]) + len(config["sweep"]["speeds_kmh"]) + realisations)
-        + 3 * len(config["analysis"]["decomposition"]["cases"])
-        + 2 * len(config["analysis"]["variants"]["variants"])  # EW and EW-qs of each model variant
-    )
     edited("dynamics/track/model.py")
     jobs = scheduled(snakemake(touched, "-n", "--quiet", "rules"))
-    assert jobs.get("simulate_coupled") == runs
-    assert jobs.get("simulate_sensitivity") == len(config["sensitivity"]["cases"])  # the EW runs of the sensitivity
+    assert scheduled_runs(jobs, config) == study_runs(config)
+    assert_series_jobs(jobs, config)
+    assert jobs.get("simulate_sensitivity") == 1  # the EW runs of the sensitivity, one job
     assert jobs.get("compute_track_receptance") == 1  # the receptance is of the same track model
     fe = {"compute_wheelset_modes", "compute_sensitivity_wheelset_modes", "compute_track_modes"}
     assert not {*fe, "compute_contact_geometry"} & set(jobs), jobs
@@ -188,7 +210,7 @@ def test_wheelset_fe_edit_reruns_the_fe_rules_and_what_follows(touched, edited):
     assert jobs.get("calibrate_wheelset") == 1 and jobs.get("compute_wheelset_modes") == 1
     assert jobs.get("compute_sensitivity_wheelset_modes") == 1 and jobs.get("simulate_sensitivity", 0) > 0
     assert {"plot_fig03_wheelset_bending", "analyse_harmonic", "build_report", "compute_track_modes"} <= set(jobs)
-    assert jobs.get("simulate_coupled", 0) > 0
+    assert jobs.get("simulate_case_models", 0) > 0
     assert not {"compute_contact_geometry", "compute_track_receptance"} & set(jobs), jobs
 
 

@@ -7,9 +7,7 @@
 HARMONIC_CASES = analysis_cases(config["analysis"]["harmonic"]["cases"], "analysis.harmonic.cases")
 WHITE_NOISE_CASES = analysis_cases(config["analysis"]["white_noise"]["cases"], "analysis.white_noise.cases")
 FIGURE_CASES = analysis_cases(config["analysis"]["figures"]["harmonic_cases"], "analysis.figures.harmonic_cases")
-DECOMPOSITION_CASES = analysis_cases(config["analysis"]["decomposition"]["cases"], "analysis.decomposition.cases")
-DECOMPOSITION_MODELS = ["rigid", "elastic", "elastic_qs", "elastic_stiff", "elastic_stiff_qs"]
-"""Runs of each decomposition case, in the order of analyse_decomposition.DECOMPOSITION_MODELS."""
+# DECOMPOSITION_CASES and DECOMPOSITION_MODELS: dynamics.smk (rule simulate_case_models)
 DECOMPOSITION_RUNS = [
     f"results/dynamics/{case}/{model}.nc" for case in DECOMPOSITION_CASES for model in DECOMPOSITION_MODELS
 ]

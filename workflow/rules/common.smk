@@ -397,3 +397,41 @@ def wear_case(wildcards):
     if wildcards.case not in cases:
         raise ValueError(f"unknown wear case '{wildcards.case}': expected one of {sorted(cases)} (config wear.cases)")
     return cases[wildcards.case]
+
+
+# the coupled runs' series (rules in dynamics.smk)
+import re
+import types
+
+
+DECOMPOSITION_CASES = analysis_cases(config["analysis"]["decomposition"]["cases"], "analysis.decomposition.cases")
+DECOMPOSITION_MODELS = ["rigid", "elastic", "elastic_qs", "elastic_stiff", "elastic_stiff_qs"]
+"""Runs of each decomposition case, in the order of analyse_decomposition.DECOMPOSITION_MODELS."""
+ENSEMBLE_CASES = [case for case in white_noise_ensemble() if case not in DECOMPOSITION_CASES]
+"""White-noise cases whose realisations are a series (a decomposition case's own run is that series')."""
+SIMULATION_SETTINGS = config["dynamics"]
+
+
+def run_entry(case, model, inputs=simulation_inputs):
+    """One run of a series job (its ``params: runs``): case name, model, case config and the names
+    of the inputs a job of simulate_coupled for it would have (``inputs``, a function of wildcards)."""
+    wildcards = types.SimpleNamespace(case=case, model=model)
+    return {"case": case, "model": model, "config": case_config(wildcards), "inputs": sorted(inputs(wildcards))}
+
+
+def series_inputs(runs, inputs=simulation_inputs):
+    """The inputs of a series job: those of each of its ``(case, model)`` runs."""
+    merged = {}
+    for case, model in runs:
+        merged.update(inputs(types.SimpleNamespace(case=case, model=model)))
+    return merged
+
+
+def alternatives(names):
+    """Wildcard constraint matching exactly one of ``names``."""
+    return "|".join(re.escape(name) for name in names)
+
+
+def realisation_runs(case):
+    """Run case names of the ensemble of white-noise ``case``: its own, then ``{case}-seed{seed}``."""
+    return white_noise_ensemble()[case]

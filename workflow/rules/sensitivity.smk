@@ -30,21 +30,23 @@ if SENSITIVITY_CASES:
 
     rule simulate_sensitivity:
         input:
-            unpack(sensitivity_simulation_inputs),
+            unpack(
+                lambda wildcards: series_inputs(
+                    [(case, "elastic") for case in SENSITIVITY_CASES], sensitivity_simulation_inputs
+                )
+            ),
         output:
-            "results/dynamics/wheelset_sensitivity/{case}/{model}.nc",
-        wildcard_constraints:
-            model="elastic",
+            expand(SENSITIVITY_RUN, case=SENSITIVITY_CASES),
         params:
             library=library_source("simulate_coupled.py"),
-            case=case_config,
-            settings=config["dynamics"],
+            runs=[run_entry(case, "elastic", sensitivity_simulation_inputs) for case in SENSITIVITY_CASES],
+            settings=SIMULATION_SETTINGS,
         message:
-            "simulate case {wildcards.case} with the sensitivity's elastic wheelset (progress: tail -f {log})"
+            "simulate the sensitivity's cases with its elastic wheelset, one after the other (progress: tail -f {log})"
         log:
-            "results/logs/simulate_sensitivity/{case}/{model}.log",
+            "results/logs/simulate_sensitivity.log",
         benchmark:
-            "results/benchmarks/simulate_sensitivity/{case}/{model}.tsv"
+            "results/benchmarks/simulate_sensitivity.tsv"
         script:
             "../scripts/simulate_coupled.py"
 

@@ -1,6 +1,11 @@
-"""Rule simulate_coupled: one coupled vehicle/track run (case, model) to NetCDF.
+"""Rules simulate_coupled and its series: coupled vehicle/track runs (case, model) to NetCDF.
 
-The run's progress bar (tqdm, in simulated time) goes to the rule's log, a line every few
+Rule simulate_coupled makes one run; a series rule (simulate_case_models, simulate_realisations,
+simulate_sweep, simulate_variants, simulate_sensitivity) makes several in one process, one after
+the other (:func:`main_series`), so that Python, the compiled kernels and the wheelset modes are
+loaded once for all of them. Each run's file is the one a job of simulate_coupled would write.
+
+A run's progress bar (tqdm, in simulated time) goes to the rule's log, a line every few
 seconds, not to the console: ``tail -f results/logs/simulate_coupled/<case>/<model>.log`` follows
 a long run while Snakemake's console keeps one entry per job.
 """
@@ -60,17 +65,30 @@ class ProgressLines:
         self.file.flush()
 
 
-def main(inputs, output, case_name, case, settings, model, log_path, progress=False, rule="simulate_coupled"):
+def wheelset_modes(path, loaded=None):
+    """The wheelset modal dataset at ``path``, from ``loaded`` (``{path: dataset}``, filled) when
+    a run before it in the process read it."""
+    if loaded is not None and path in loaded:
+        return loaded[path]
+    with xr.open_dataset(path) as ds:
+        modes = ds.load()
+    if loaded is not None:
+        loaded[path] = modes
+    return modes
+
+
+def main(
+    inputs, output, case_name, case, settings, model, log_path, progress=False, rule="simulate_coupled", loaded=None
+):
+    """One run of ``case`` with ``model`` wheelsets into ``output``; ``loaded`` as for
+    :func:`wheelset_modes`."""
     logging.basicConfig(filename=log_path, level=logging.INFO, force=True)
     log = logging.getLogger("simulate_coupled")
     # ParameterSets, not their values: a key missing from a file is named with the file
     params = {name: load_parameter_set(inputs[name]) for name in ("vehicle", "track", "contact", "wheelset")}
     params["vehicle"].require(*VEHICLE_KEYS)  # the vehicle and track models check these without the file
     params["track"].require(*TRACK_KEYS)
-    modes = None
-    if "wheelset_modes" in inputs.keys():
-        with xr.open_dataset(inputs["wheelset_modes"]) as ds:
-            modes = ds.load()
+    modes = wheelset_modes(inputs["wheelset_modes"], loaded) if "wheelset_modes" in inputs.keys() else None
     start = time.perf_counter()
     built = build(
         case_name,
@@ -129,17 +147,21 @@ def main(inputs, output, case_name, case, settings, model, log_path, progress=Fa
         set_attributes(spool, attrs)
 
 
+def main_series(inputs, outputs, runs, settings, log_path, progress=False, rule="simulate_coupled"):
+    """The runs of a series rule, in order, each into its output; ``runs`` (one per output):
+    ``{"case": name, "model": model, "config": case config, "inputs": [input names it reads]}``.
+
+    The inputs are those of all the runs; each run is given only its own (``inputs``), the ones
+    a job of simulate_coupled for it would have, so that its file is that job's."""
+    if len(runs) != len(outputs):
+        raise ValueError(f"rule {rule}: {len(runs)} runs for {len(outputs)} outputs; expected one run per output")
+    loaded = {}
+    for run_, output in zip(runs, outputs):
+        own = {name: inputs[name] for name in run_["inputs"]}
+        main(own, output, run_["case"], run_["config"], settings, run_["model"], log_path, progress, rule, loaded)
+
+
 if __name__ == "__main__":
     sm = snakemake  # noqa: F821
     with rule_errors_logged(sm.log[0]):
-        main(
-            sm.input,
-            sm.output[0],
-            sm.wildcards.case,
-            sm.params.case,
-            sm.params.settings,
-            sm.wildcards.model,
-            sm.log[0],
-            progress=True,
-            rule=sm.rule,
-        )
+        main_series(sm.input, sm.output, sm.params.runs, sm.params.settings, sm.log[0], progress=True, rule=sm.rule)

@@ -16,11 +16,31 @@ default-resources:
   cpus_per_task: 1
 set-threads:
   simulate_coupled: 1
+  simulate_case_models: 1
+  simulate_realisations: 1
+  simulate_sweep: 1
+  simulate_variants: 1
+  simulate_sensitivity: 1
   compute_wheelset_modes: 1
   compute_track_modes: 1
   compute_track_receptance: 1
 set-resources:
-  simulate_coupled:          # 9-75 s wall, max_rss 401-606 MB (0.5 s sweep, 1 s harmonic, 2 s white-noise runs)
+  simulate_coupled:          # one run: 9-75 s wall, max_rss 401-606 MB (0.5 s sweep, 1 s harmonic, 2 s white-noise runs)
+    runtime: 10
+    mem_mb: 1300
+  simulate_case_models:      # RUNTIME_CASE_MODELS
+    runtime: 10
+    mem_mb: 1300
+  simulate_realisations:     # RUNTIME_REALISATIONS
+    runtime: 10
+    mem_mb: 1300
+  simulate_sweep:            # RUNTIME_SWEEP
+    runtime: 10
+    mem_mb: 1300
+  simulate_variants:         # RUNTIME_VARIANTS
+    runtime: 10
+    mem_mb: 1300
+  simulate_sensitivity:      # RUNTIME_SENSITIVITY
     runtime: 10
     mem_mb: 1300
   compute_wheelset_modes:    # 7.5-9.3 s, max_rss 266-394 MB
