@@ -94,6 +94,7 @@ Johnson (1985), Contact Mechanics, section 4.2 (Hertz); Kalker (1990), Shen, Hed
 interpenetration).
 """
 
+import functools
 import math
 from collections import namedtuple
 
@@ -928,16 +929,28 @@ def _hermite_columns(spline, y, step, orders):
     return columns
 
 
+def _read_only(*arrays):
+    """``arrays``, each marked read-only: the tables of a profile are shared by the contact models
+    built from it in one process."""
+    for a in arrays:
+        a.setflags(write=False)
+    return arrays
+
+
+@functools.lru_cache(maxsize=4)
 def _wheel_table(wheel):
-    """Wheel nodes over the spline range and h, dw h', h', dw h'', h'', dw h''' there."""
+    """Wheel nodes over the spline range and h, dw h', h', dw h'', h'', dw h''' there; sampled
+    once per profile (a frozen :class:`~dynamics.contact.profiles.Profile`) in a process."""
     s, step = _nodes(wheel.y_min, wheel.y_max, PROFILE_SPACING)
-    return s, np.ascontiguousarray(np.stack(_hermite_columns(wheel.spline, s, step, (0, 1, 2)), axis=1))
+    return _read_only(s, np.ascontiguousarray(np.stack(_hermite_columns(wheel.spline, s, step, (0, 1, 2)), axis=1)))
 
 
+@functools.lru_cache(maxsize=8)
 def _rail_table(rail, spacing):
     """Rail nodes over the point polyline and, there, the height z (the spline on its valid range,
     the polyline outside), dr z' (the sampled polyline's slope outside), and the spline's slope,
-    dr z'', z'', dr z''' at the position clipped to the valid range (constant beyond it)."""
+    dr z'', z'', dr z''' at the position clipped to the valid range (constant beyond it); sampled
+    once per profile and spacing in a process."""
     u, step = _nodes(rail.points_y[0], rail.points_y[-1], spacing)
     height, inside = _rail_height(rail, u)
     clipped = np.clip(u, rail.y_min, rail.y_max)
@@ -945,7 +958,7 @@ def _rail_table(rail, spacing):
     columns[1] *= inside  # constant beyond the range
     columns[3] *= inside
     slope = np.where(inside, columns[0], np.gradient(height, step))
-    return u, np.ascontiguousarray(np.stack([height, step * slope, *columns], axis=1))
+    return _read_only(u, np.ascontiguousarray(np.stack([height, step * slope, *columns], axis=1)))
 
 
 def _search_grid(wheel, r0, rail_nodes, spacing, *, lateral_range, roll_range):

@@ -122,3 +122,34 @@ def test_progress_lines_write_at_most_one_line_per_interval_and_the_last_state()
         lines.write(f"\rsimulated time: {t}/22 ")
     lines.write("\n")
     assert out.getvalue().splitlines() == [f"simulated time: {t}/22" for t in (0, 5, 10, 15, 20, 22)]
+
+
+def test_a_series_writes_each_run_as_a_job_of_its_own_would(tmp_path):
+    # a series rule's job (main_series) makes its runs one after the other in one process: each
+    # file must hold the numbers and provenance of the single run, and each run must see only its
+    # own inputs (the file irregularity is the second run's alone)
+    path = irregularity_file(tmp_path / "track.txt", 80.0)
+    table = {**CONFIG["dynamics"]["contact_table"], "n_lateral": 121}
+    settings = {**CONFIG["dynamics"], "lead_in": 0.002, "contact_table": table}
+    harmonic = {**file_case(path, 0.002), "excitation": {"type": "harmonic", "wavelength": 1.18, "amplitude": 5.0e-5}}
+    runs = [
+        {"case": "probe_harmonic", "model": "rigid", "config": harmonic, "inputs": sorted(shipped_inputs())},
+        {"case": "probe_file", "model": "rigid", "config": file_case(path, 0.002),
+         "inputs": sorted([*shipped_inputs(), "irregularity"])},
+    ]  # fmt: skip
+    inputs = {**shipped_inputs(), "irregularity": str(path)}
+    series = [str(tmp_path / f"series_{k}.nc") for k in range(2)]
+    simulate_coupled.main_series(inputs, series, runs, settings, str(tmp_path / "series.log"))
+    for k, run in enumerate(runs):
+        single = tmp_path / f"single_{k}.nc"
+        own = {name: inputs[name] for name in run["inputs"]}
+        simulate_coupled.main(own, str(single), run["case"], run["config"], settings, "rigid", str(tmp_path / "s.log"))
+        with xr.open_dataset(series[k]) as a, xr.open_dataset(single) as b:
+            assert a.identical(b.assign_attrs({key: a.attrs[key] for key in VARYING if key in a.attrs}))
+            assert ("track.txt" in a.attrs["input_sha256"]) == (k == 1)
+    with pytest.raises(ValueError, match="rule simulate_coupled: 2 runs for 1 outputs"):
+        simulate_coupled.main_series(inputs, series[:1], runs, settings, str(tmp_path / "series.log"))
+
+
+VARYING = ("creation_time", "history", "wall_seconds_per_simulated_second")
+"""Attributes that differ between two runs of the same case: when and how fast it ran."""

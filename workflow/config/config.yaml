@@ -333,7 +333,10 @@ sensitivity:
 wear:
   law: archard                # archard (Jendel wear map) | tgamma (USFD T-gamma function) | none (wear switched off)
   iterations: 12
-  block: 6                    # iterations per rule (job)
+  # iterations per job (rule wear_block): here a case's whole loop, about 20 s (each block costs
+  # about 3.5 s more: Python, the kernels, the round wheels' build, the files); a long loop in
+  # several, each resumed from the one before
+  block: 12
   record_revolutions: 6       # whole wheel revolutions of output per record
   output_step: 6.25e-5        # s between samples of a record (5.2 mm at 300 km/h, 1.2 mm at 70; a multiple of the time step)
   passes: 1                   # records per iteration, each from its own random wheel angles

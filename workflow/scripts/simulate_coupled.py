@@ -65,30 +65,35 @@ class ProgressLines:
         self.file.flush()
 
 
-def wheelset_modes(path, loaded=None):
-    """The wheelset modal dataset at ``path``, from ``loaded`` (``{path: dataset}``, filled) when
-    a run before it in the process read it."""
-    if loaded is not None and path in loaded:
-        return loaded[path]
+def read_modes(path):
+    """The wheelset modal dataset at ``path``, loaded into memory."""
     with xr.open_dataset(path) as ds:
-        modes = ds.load()
-    if loaded is not None:
-        loaded[path] = modes
-    return modes
+        return ds.load()
+
+
+def read_input(path, reader, loaded=None):
+    """``reader(path)``, or the object a run before it in the process read from ``path``
+    (``loaded``: ``{path: object}``, filled): a series reads its profiles and modes once, and its
+    contact models share the profiles' sampled tables."""
+    if loaded is None:
+        return reader(path)
+    if path not in loaded:
+        loaded[path] = reader(path)
+    return loaded[path]
 
 
 def main(
     inputs, output, case_name, case, settings, model, log_path, progress=False, rule="simulate_coupled", loaded=None
 ):
     """One run of ``case`` with ``model`` wheelsets into ``output``; ``loaded`` as for
-    :func:`wheelset_modes`."""
+    :func:`read_input`."""
     logging.basicConfig(filename=log_path, level=logging.INFO, force=True)
     log = logging.getLogger("simulate_coupled")
     # ParameterSets, not their values: a key missing from a file is named with the file
     params = {name: load_parameter_set(inputs[name]) for name in ("vehicle", "track", "contact", "wheelset")}
     params["vehicle"].require(*VEHICLE_KEYS)  # the vehicle and track models check these without the file
     params["track"].require(*TRACK_KEYS)
-    modes = wheelset_modes(inputs["wheelset_modes"], loaded) if "wheelset_modes" in inputs.keys() else None
+    modes = read_input(inputs["wheelset_modes"], read_modes, loaded) if "wheelset_modes" in inputs.keys() else None
     start = time.perf_counter()
     built = build(
         case_name,
@@ -98,8 +103,8 @@ def main(
         track_values=params["track"],
         contact_values=params["contact"],
         wheelset_values=params["wheelset"],
-        wheel=load_profile(inputs["wheel"]),
-        rail=load_profile(inputs["rail"]),
+        wheel=read_input(inputs["wheel"], load_profile, loaded),
+        rail=read_input(inputs["rail"], load_profile, loaded),
         wheelset_modes=modes,
         model=model,
     )
@@ -156,9 +161,9 @@ def main_series(inputs, outputs, runs, settings, log_path, progress=False, rule=
     if len(runs) != len(outputs):
         raise ValueError(f"rule {rule}: {len(runs)} runs for {len(outputs)} outputs; expected one run per output")
     loaded = {}
-    for run_, output in zip(runs, outputs):
-        own = {name: inputs[name] for name in run_["inputs"]}
-        main(own, output, run_["case"], run_["config"], settings, run_["model"], log_path, progress, rule, loaded)
+    for entry, output in zip(runs, outputs):
+        own = {name: inputs[name] for name in entry["inputs"]}
+        main(own, output, entry["case"], entry["config"], settings, entry["model"], log_path, progress, rule, loaded)
 
 
 if __name__ == "__main__":
