@@ -28,19 +28,19 @@ set-resources:
   simulate_coupled:          # one run: 9-75 s wall, max_rss 401-606 MB (0.5 s sweep, 1 s harmonic, 2 s white-noise runs)
     runtime: 10
     mem_mb: 1300
-  simulate_case_models:      # RUNTIME_CASE_MODELS
+  simulate_case_models:      # five runs: 15-18 s, max_rss 335-346 MB
     runtime: 10
     mem_mb: 1300
-  simulate_realisations:     # RUNTIME_REALISATIONS
+  simulate_realisations:     # eight runs: 15-17 s, 57 s compiling the kernels first; max_rss 337-586 MB
     runtime: 10
     mem_mb: 1300
-  simulate_sweep:            # RUNTIME_SWEEP
+  simulate_sweep:            # eleven runs: 20-21 s, max_rss 338-340 MB
     runtime: 10
     mem_mb: 1300
-  simulate_variants:         # RUNTIME_VARIANTS
+  simulate_variants:         # six runs: 19-25 s, max_rss 345-389 MB
     runtime: 10
     mem_mb: 1300
-  simulate_sensitivity:      # RUNTIME_SENSITIVITY
+  simulate_sensitivity:      # four runs: 63 s compiling the kernels first, max_rss 570 MB
     runtime: 10
     mem_mb: 1300
   compute_wheelset_modes:    # 7.5-9.3 s, max_rss 266-394 MB
