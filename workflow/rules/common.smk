@@ -1,6 +1,8 @@
 # Helper functions of the rules; no rules here. The scripts import the project's installed
 # packages (pip install -e .), never through PYTHONPATH.
 import functools
+import re
+import types
 from pathlib import Path
 
 from pipeline.source import library_sha256
@@ -400,15 +402,13 @@ def wear_case(wildcards):
 
 
 # the coupled runs' series (rules in dynamics.smk)
-import re
-import types
-
-
 DECOMPOSITION_CASES = analysis_cases(config["analysis"]["decomposition"]["cases"], "analysis.decomposition.cases")
 DECOMPOSITION_MODELS = ["rigid", "elastic", "elastic_qs", "elastic_stiff", "elastic_stiff_qs"]
 """Runs of each decomposition case, in the order of analyse_decomposition.DECOMPOSITION_MODELS."""
 ENSEMBLE_CASES = [case for case in white_noise_ensemble() if case not in DECOMPOSITION_CASES]
-"""White-noise cases whose realisations are a series (a decomposition case's own run is that series')."""
+"""White-noise cases whose ensemble is a series of simulate_realisations (one that is also a
+decomposition case has its own run in simulate_case_models, its further realisations in
+simulate_coupled)."""
 SIMULATION_SETTINGS = config["dynamics"]
 
 

@@ -9,8 +9,10 @@
 #   simulate_realisations   a white-noise ensemble's realisations, per model (analysis.white_noise)
 #   simulate_sweep          the speed sweep, per model (sweep)
 #   simulate_variants       the model variants, per model (analysis.variants)
-# A file a series rule makes is its (the rule order at the end); any other run, e.g. of a case
-# added to config cases alone, is a job of simulate_coupled. Their helpers: common.smk.
+#   simulate_sensitivity    the wheelset sensitivity's EW runs (sensitivity.smk)
+# Where a series rule makes a file, it takes precedence over simulate_coupled (the rule order at
+# the end); any other run, e.g. of a case added to config cases alone, is a job of
+# simulate_coupled. Their helpers: common.smk.
 
 
 rule simulate_coupled:
