@@ -120,50 +120,48 @@ def kernel_times(built):
     )  # fmt: skip
     loop = stepping.CompiledStepping(s, held, implicit)
     loop(solver, 100)
-    kinematics, _, sampling, contact, coupled = loop.operands
-    work, raw, origin = loop.work, np.empty(s.n_dof), float(s.track.origin)
+    operands, w, f = loop.operands, loop.work, loop._solve
+    sampling, contact, c = operands.sampling, operands.contact, operands.coupled
+    raw, origin = np.empty(s.n_dof), float(s.track.origin)
     u, v, t = solver.u, solver.v, solver.t
-    geometry, h, spin_moment, TR, layout, track_operands, track_mass, vehicle_operands, maxwell = coupled
-    n_vehicle, n_rows, n_modes, block, n_sleepers = layout
+    n_vehicle, n_rows, n_modes, block, n_sleepers = c.layout
     n_rail = n_rows * n_modes
-    ut, vt = u[n_vehicle : n_vehicle + track_mass.size], v[n_vehicle : n_vehicle + track_mass.size]
-    forces = np.empty(track_mass.size)
-    x, irr, S, disp, rate, rail, pose, patches = (work[i] for i in (0, 1, 6, 7, 8, 9, 10, 11))
-    creepage, creep, arm, lever_y, force, moment = work[12:]
-    D, gain, held_dofs, _, inverse_mass, stepped_mass, amp_gram, amp_load = loop._solve
-    rails = (S, *sampling[2:5], amp_gram, amp_load)
+    ut, vt = u[n_vehicle : n_vehicle + c.track_mass.size], v[n_vehicle : n_vehicle + c.track_mass.size]
+    forces = np.empty(c.track_mass.size)
+    rails = (w.S, sampling.six_rows, sampling.rail_rows, sampling.amp, f.amp_gram, f.amp_load)
     r = raw.copy()
 
     def track():
         track_forces(
             ut[:n_rail].reshape(n_rows, n_modes), vt[:n_rail].reshape(n_rows, n_modes),
-            ut[block:].reshape(-1, n_sleepers), vt[block:].reshape(-1, n_sleepers), *track_operands,
+            ut[block:].reshape(-1, n_sleepers), vt[block:].reshape(-1, n_sleepers), *c.track_operands,
             forces[:n_rail].reshape(n_rows, n_modes), forces[block:].reshape(-1, n_sleepers),
         )  # fmt: skip
 
     def second_pass():
         system._coupled_accelerations(
-            system.SIDE_SIGN, disp, rate, patches, rail, irr[1], s.speed, s.geometry.nominal_radius, h, spin_moment,
-            TR, sampling[2], sampling[3], sampling[4], S, u, v, layout, track_operands, track_mass, vehicle_operands,
-            maxwell, creepage, creep, arm, lever_y, force, moment, raw,
+            system.SIDE_SIGN, w.disp, w.rate, w.patches, w.rail, w.irr[1], s.speed, s.geometry.nominal_radius,
+            c.head_height, c.spin_moment, c.TR, sampling.six_rows, sampling.rail_rows, sampling.amp, w.S, u, v,
+            c.layout, c.track_operands, c.track_mass, c.vehicle_operands, c.maxwell, w.creepage, w.creep, w.arm,
+            w.lever_y, w.force, w.moment, raw,
         )  # fmt: skip
 
     def solve():
         system._creep_damping_correction(
-            system.SIDE_SIGN, disp[:, 5], patches, lever_y, arm, creepage, s.speed, h, inverse_mass, TR,
-            stepped_mass, rails, 0.5 * built.time_step, r[:n_vehicle],
+            system.SIDE_SIGN, w.disp[:, 5], w.patches, w.lever_y, w.arm, w.creepage, s.speed, c.head_height,
+            f.inverse_mass, c.TR, f.stepped_mass, rails, 0.5 * built.time_step, r[:n_vehicle],
             r[n_vehicle : n_vehicle + n_rail].reshape(n_rows, n_modes),
         )  # fmt: skip
 
-    stepping._modal_acceleration(t, u, v, origin, loop.operands, work, raw)
-    loaded = (patches[system._NORMAL] > 0).sum(axis=1)
+    stepping._modal_acceleration(t, u, v, origin, loop.operands, w, raw)
+    loaded = (w.patches[system._NORMAL] > 0).sum(axis=1)
     rows = [
         (
             "whole acceleration (_modal_acceleration)",
-            lambda: stepping._modal_acceleration(t, u, v, origin, loop.operands, work, raw),
+            lambda: stepping._modal_acceleration(t, u, v, origin, loop.operands, w, raw),
         ),
-        ("  sines of the rail modes", lambda: shifted_sines(x, origin, sampling[1], sampling[0], S)),
-        ("  contact search and patches", lambda: _evaluate_patches(pose.copy(), *contact[:4], patches)),
+        ("  sines of the rail modes", lambda: shifted_sines(w.x, origin, sampling.scale, sampling.length, w.S)),
+        ("  contact search and patches", lambda: _evaluate_patches(w.pose.copy(), *contact[:4], w.patches)),
         ("  second pass (track, contact loads, vehicle)", second_pass),
         ("    of it the track forces", track),
     ]
