@@ -161,7 +161,12 @@ def kernel_times(built):
             lambda: stepping._modal_acceleration(t, u, v, origin, loop.operands, w, raw),
         ),
         ("  sines of the rail modes", lambda: shifted_sines(w.x, origin, sampling.scale, sampling.length, w.S)),
-        ("  contact search and patches", lambda: _evaluate_patches(w.pose.copy(), *contact[:4], w.patches)),
+        (
+            "  contact search and patches",
+            lambda: _evaluate_patches(
+                w.pose.copy(), contact.compliance, contact.data, contact.work, contact.iwork, w.patches
+            ),
+        ),
         ("  second pass (track, contact loads, vehicle)", second_pass),
         ("    of it the track forces", track),
     ]

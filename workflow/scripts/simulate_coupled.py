@@ -5,9 +5,10 @@ simulate_sweep, simulate_variants, simulate_sensitivity) makes several in one pr
 the other (:func:`main_series`), so that Python, the compiled kernels and the wheelset modes are
 loaded once for all of them. Each run's file is the one a job of simulate_coupled would write.
 
-A run's progress bar (tqdm, in simulated time) goes to the rule's log, a line every few
-seconds, not to the console: ``tail -f results/logs/simulate_coupled/<case>/<model>.log`` follows
-a long run while Snakemake's console keeps one entry per job.
+A run's progress bar (tqdm, in simulated time) goes to its job's log, a line every few seconds,
+not to the console: ``tail -f results/logs/<rule>/...log`` (e.g.
+``results/logs/simulate_case_models/harmonic_v500.log``) follows a job while Snakemake's console
+keeps one entry per job.
 """
 
 import contextlib
@@ -73,8 +74,9 @@ def read_modes(path):
 
 def read_input(path, reader, loaded=None):
     """``reader(path)``, or the object a run before it in the process read from ``path``
-    (``loaded``: ``{path: object}``, filled): a series reads its profiles and modes once, and its
-    contact models share the profiles' sampled tables."""
+    (``loaded``: ``{path: object}``, filled): a series reads its parameter sets, profiles and modes
+    once (none of them is changed by a run), and its contact models share the profiles' sampled
+    tables."""
     if loaded is None:
         return reader(path)
     if path not in loaded:
@@ -90,7 +92,8 @@ def main(
     logging.basicConfig(filename=log_path, level=logging.INFO, force=True)
     log = logging.getLogger("simulate_coupled")
     # ParameterSets, not their values: a key missing from a file is named with the file
-    params = {name: load_parameter_set(inputs[name]) for name in ("vehicle", "track", "contact", "wheelset")}
+    names = ("vehicle", "track", "contact", "wheelset")
+    params = {name: read_input(inputs[name], load_parameter_set, loaded) for name in names}
     params["vehicle"].require(*VEHICLE_KEYS)  # the vehicle and track models check these without the file
     params["track"].require(*TRACK_KEYS)
     modes = read_input(inputs["wheelset_modes"], read_modes, loaded) if "wheelset_modes" in inputs.keys() else None
