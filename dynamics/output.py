@@ -251,6 +251,7 @@ _RECORD_MEANS = PATCH_RESULTANTS + ("a", "b")  # the contact fields of the patch
 _CREEPAGES = ("creepage_longitudinal", "creepage_lateral", "creepage_spin")
 # rows of the patch means among the contact model's fields followed by the three creepages
 _MEAN_ROWS = np.array([(_FIELDS + _CREEPAGES).index(name) for name in _RECORD_MEANS])
+_MEAN_ROWS.setflags(write=False)  # as in the compiled step, which reads it as a global (SIDE_SIGN)
 _SEPARATION = _FIELDS.index("separation")
 
 WHEEL_QUANTITIES = (

@@ -609,20 +609,38 @@ def lateral_growth(
     return LateralGrowth(float(rates[j]), window, bool(flagged), j, float(envelope[-1, j]), factor)
 
 
+class _LateralRecord:
+    """The wheelsets' lateral displacements in the samples of :class:`CompiledStepping` (its ``records``)."""
+
+    def __init__(self, dofs):
+        self.dofs, self.y = dofs, []
+
+    def extend(self, samples):
+        self.y.append(samples["vehicle"][:, self.dofs].copy())
+
+
 def offset_response(vehicle, contact, geometry, speed, offset, duration, dt, *, gyroscopic="rigid", stride=10):
     """Lateral wheelset motion of the nonlinear model on a rigid, perfect track after an offset.
 
     Every wheelset starts ``offset`` [m] to the left of its steady centred position; Zhai's
-    method (:func:`dynamics.integrate.integrate`) with step ``dt`` [s] over ``duration`` [s].
+    method (:func:`dynamics.integrate.integrate`) with step ``dt`` [s] over ``duration`` [s], the
+    steps in the compiled loop (:class:`dynamics.stepping.CompiledStepping`, rigid rails as a track
+    without modes) where the contact model allows, else from Python.
 
     Returns
     -------
     t : ndarray [s], every ``stride``-th step
     y : ndarray (time, wheelset) [m], lateral displacement of the four wheelsets
     """
+    from dynamics.stepping import CompiledStepping  # here: stepping imports output, which imports this module
+
     system = perfect_track_system(vehicle, contact, geometry, speed, gyroscopic=gyroscopic)
     u0, v0, _ = system.static_equilibrium()
-    u0[system.wheelset_lateral_dofs] += offset
+    dofs = system.wheelset_lateral_dofs
+    u0[dofs] += offset
+    record, advance = _LateralRecord(dofs), None
+    if CompiledStepping.applies(system):
+        advance = CompiledStepping(system, np.zeros(0, np.int64), False, record, stride, stride)
     r = integrate(
         system.acceleration,
         u0,
@@ -630,11 +648,14 @@ def offset_response(vehicle, contact, geometry, speed, offset, duration, dt, *, 
         (0.0, duration),
         dt,
         stride=stride,
-        save=("u",),
+        save=() if advance else ("u",),
         first_order=system.n_first_order,
         omega_max=None,
+        advance=advance,
     )
-    return r.t, r.u[:, system.wheelset_lateral_dofs]
+    if advance is None:
+        return r.t, r.u[:, dofs]
+    return r.t, np.vstack([u0[dofs], *record.y])
 
 
 #: Amplitude [m] below which a free response counts as decayed whatever the ratio of

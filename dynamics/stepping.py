@@ -37,6 +37,7 @@ from dynamics.system import (
     _radius_deviation,
     _wheel_poses,
 )
+from dynamics.track import RigidTrack
 from dynamics.track.kernels import shifted_sines
 
 _OFF_SECTION, _OFF_IRREGULARITY, _OFF_CONTACT = 1, 2, 3  # why a compiled step stopped
@@ -100,8 +101,8 @@ def _modal_acceleration(t, u, v, origin, operands, work, a):
             w.seen[0, p] = w.irr[0, p] + w.deviation[p]
             w.seen[1, p] = w.irr[1, p] + (k.speed / k.r0 + v[k.spin_dofs[k.wheelset[p]]]) * w.slope[p] / k.speed
         z_seen, dz_seen = w.seen[0], w.seen[1]
-    if not shifted_sines(w.x, origin, sampling.scale, sampling.length, w.S):
-        return _OFF_SECTION
+    if w.S.shape[1] and not shifted_sines(w.x, origin, sampling.scale, sampling.length, w.S):
+        return _OFF_SECTION  # (rigid rails have no modes, and no section to leave)
     n_rail = n_rows * n_modes
     ru = u[n_vehicle : n_vehicle + n_rail].reshape(n_rows, n_modes)
     rv = v[n_vehicle : n_vehicle + n_rail].reshape(n_rows, n_modes)
@@ -177,7 +178,7 @@ def _advance(n_steps, n_done, schedule, u, v, a, a_prev, raw, origin, operands, 
     n_vehicle, n_rows, n_modes = c.layout[0], c.layout[1], c.layout[2]
     n_rail = n_rows * n_modes
     rails = (w.S, sampling.six_rows, sampling.rail_rows, sampling.amp, f.amp_gram, f.amp_load)
-    stored = 0
+    stored = np.int64(0)  # typed int64 from the start: _store compiles for it alone, not also for a literal 0
     for step in range(n_steps):
         first = n_done == 0
         _zhai_update(u, v, a, a_prev, z.dt, 0.0 if first else z.psi, 0.0 if first else z.phi, z.n_second)
@@ -223,7 +224,7 @@ class CompiledStepping:
     Parameters
     ----------
     system : CoupledSystem
-        On the modal track with the multi-point contact (:meth:`applies`).
+        On the modal track or on rigid rails, with the multi-point contact (:meth:`applies`).
     held : array of int
         DOFs kept at rest (their acceleration set to zero, infinitely heavy in the solve).
     implicit : bool
@@ -236,8 +237,8 @@ class CompiledStepping:
     def __init__(self, system, held, implicit, records=None, stride=1, first=0):
         if not self.applies(system):
             raise ValueError(
-                "CompiledStepping: needs the modal track, the multi-point contact and an irregularity with "
-                "kernel_operands"
+                "CompiledStepping: needs the modal track or rigid rails, the multi-point contact and an "
+                "irregularity with kernel_operands"
             )
         self.system = system
         self.held = np.asarray(held, dtype=np.int64)
@@ -249,7 +250,14 @@ class CompiledStepping:
             s.x0, s.speed, g.nominal_radius, s.initial_wheel_angle, np.asarray(s.spin_dofs, np.int64),
             s.wheelset_of_wheel.astype(np.int64), orders, s._right,
         )  # fmt: skip
-        S, six_rows, rail_rows, amp, amp_gram, amp_load = track.point_sampling(s.x0, s.side_index, s._filters[1])
+        if s._sampled_track:
+            S, six_rows, rail_rows, amp, amp_gram, amp_load = track.point_sampling(s.x0, s.side_index, s._filters[1])
+            force_operands, track_mass, layout = track.force_operands, track.mass, s._layout
+        else:  # rigid rails: a track without modes, DOFs or forces (of the types of the modal track's)
+            S, amp = np.empty((N_WHEELS, 0)), np.empty((6, 0))
+            six_rows = rail_rows = np.zeros((3, N_WHEELS), np.int64)
+            amp_gram = amp_load = amp
+            force_operands, track_mass, layout = _NO_TRACK_FORCES, np.zeros(0), (s.n_vehicle, 0, 0, 0, 0)
         self._weighted = amp_gram, amp_load
         sampling = _Sampling(track.length, np.pi / track.length, six_rows, rail_rows, amp)
         c = system.contact
@@ -257,7 +265,7 @@ class CompiledStepping:
         contact = _Contact(s._compliance, c._data, c._work, c._iwork, self._clamped)
         drive = s._no_drive if s._drive is None else s._drive
         coupled = _Coupled(
-            s._geometry, g.head_height, c.spin_moment, s._TR, s._layout, track.force_operands, track.mass,
+            s._geometry, g.head_height, c.spin_moment, s._TR, layout, force_operands, track_mass,
             (veh.gravity, veh.K, s.damping, veh.mass, drive), s._maxwell_operands,
         )  # fmt: skip
         self.operands = _Operands(kinematics, system.excitation.kernel_operands(), sampling, contact, coupled)
@@ -279,10 +287,10 @@ class CompiledStepping:
 
     @staticmethod
     def applies(system):
-        """Whether a system's steps compile: the modal track, the multi-point contact search and an
-        irregularity with ``kernel_operands`` (the others step in Python)."""
+        """Whether a system's steps compile: the modal track or rigid rails, the multi-point contact
+        search and an irregularity with ``kernel_operands`` (the others step in Python)."""
         return (
-            system._sampled_track
+            (system._sampled_track or type(system.track) is RigidTrack)
             and type(system.contact) is MultiPointContact
             and hasattr(system.excitation, "kernel_operands")
             and (system.out_of_roundness is None or system._orders is not None)
@@ -300,7 +308,8 @@ class CompiledStepping:
         block = self._sample_block(n_steps // stride + 1 if stride else 1)
         done, status, stored = _advance(
             n_steps, solver.n, self._schedule, solver.u, solver.v, solver.a, solver.a_prev, self._raw,
-            float(s.track.origin), self.operands, self._solve, self.work, self._recording, block,
+            float(s.track.origin) if s._sampled_track else 0.0, self.operands, self._solve, self.work,
+            self._recording, block,
         )  # fmt: skip
         s.contact.clamped_curvatures += int(self._clamped[0])
         s.forget_posed()
@@ -347,3 +356,18 @@ class CompiledStepping:
 
 
 _EMPTY = np.empty(0)
+# track_forces' operands of a track without modes or sleepers (never called: no track DOFs), of
+# the types of Track.force_operands, so that the loop compiles once for both
+_NO_TRACK_FORCES = (
+    np.zeros(0, np.int64),
+    _EMPTY,
+    _EMPTY,
+    _EMPTY,
+    np.empty((0, 0)),
+    np.zeros((0, 4), np.int64),
+    _EMPTY,
+    np.empty((0, 0)),
+    np.empty((0, 0)),
+    np.empty((0, 0)),
+    _EMPTY,
+)

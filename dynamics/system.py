@@ -98,6 +98,9 @@ from dynamics.track.kernels import load_rails, sample_gram, sample_rail, sample_
 from dynamics.vehicle import N_WHEELSETS, _maxwell_terms
 
 SIDE_SIGN = np.tile([1.0, -1.0], N_WHEELSETS)  # wheels: ws1 L, ws1 R, ...
+# read-only, as numba types a global array inside a kernel: a kernel called from Python with it and
+# from a kernel that reads it as a global then compiles once, not once per flag
+SIDE_SIGN.setflags(write=False)
 N_WHEELS = 2 * N_WHEELSETS
 
 
@@ -565,11 +568,12 @@ def _coupled_accelerations(
     ut, vt = u[n_vehicle : n_vehicle + n_track], v[n_vehicle : n_vehicle + n_track]
     f_internal = np.empty(n_track)
     n_rail = n_rows * n_modes
-    track_forces(
-        ut[:n_rail].reshape(n_rows, n_modes), vt[:n_rail].reshape(n_rows, n_modes),
-        ut[block:].reshape(-1, n_sleepers), vt[block:].reshape(-1, n_sleepers), *track_operands,
-        f_internal[:n_rail].reshape(n_rows, n_modes), f_internal[block:].reshape(-1, n_sleepers),
-    )  # fmt: skip
+    if n_track:  # (rigid rails: none)
+        track_forces(
+            ut[:n_rail].reshape(n_rows, n_modes), vt[:n_rail].reshape(n_rows, n_modes),
+            ut[block:].reshape(-1, n_sleepers), vt[block:].reshape(-1, n_sleepers), *track_operands,
+            f_internal[:n_rail].reshape(n_rows, n_modes), f_internal[block:].reshape(-1, n_sleepers),
+        )  # fmt: skip
     f_vehicle = np.empty(n_vehicle)
     _contact_loads(
         side, disp, rate, contact, rail, vertical_slope, speed, nominal_radius, head_height, spin_moment, TR,

@@ -4,8 +4,9 @@ The compiled loop runs the same kernels on the same operands as :meth:`ZhaiInteg
 the coupled system's acceleration and creep-damping solver, so every output must agree to the bit:
 the pipeline's model (ballasted track on a moving section, multi-point contact, implicit creep
 damping, stiffness filter) with a harmonic and a sampled (white-noise) irregularity, the quasi-static
-elastic wheelset (held DOFs), and the wear runs' out-of-roundness with traction. A step the compiled
-loop cannot take raises what the Python step raises.
+elastic wheelset (held DOFs), the wear runs' out-of-roundness with traction, and the vehicle alone on
+rigid rails (the nonlinear stability's runs). A step the compiled loop cannot take raises what the
+Python step raises.
 """
 
 import dataclasses
@@ -135,3 +136,30 @@ def test_at_rails_kernel_is_at_rails_for_a_sampled_irregularity():
     assert at_rails_kernel(irregularity.kernel_operands(), s, right, out)
     np.testing.assert_array_equal(out, np.array(irregularity.at_rails(s, right)))
     assert not at_rails_kernel(irregularity.kernel_operands(), np.array([41.0]), np.array([False]), out[:, :1])
+
+
+def test_rigid_rails_step_compiled_as_in_python(inputs, monkeypatch):
+    # The nonlinear stability's runs: the vehicle on rigid perfect rails (a track without modes in
+    # the compiled loop) released 3 mm off centre at 250 km/h, where it settles on a limit cycle:
+    # the compiled steps give the Python steps' lateral motion to the bit.
+    from dynamics import stability
+    from dynamics.simulate import wheel_rail_contact_model
+    from dynamics.vehicle import Vehicle
+
+    c, settings = inputs["contact_values"], CONFIG["dynamics"]
+    contact, _, geometry = wheel_rail_contact_model(
+        inputs["wheel"], inputs["rail"], c, inputs["wheelset_values"], inputs["track_values"], settings,
+        model=settings["contact_model"],
+    )  # fmt: skip
+    vehicle = Vehicle(dict(inputs["vehicle_values"].values), c["nominal_rolling_radius"])
+    system = stability.perfect_track_system(vehicle, contact, geometry, 250.0 / 3.6)
+    assert CompiledStepping.applies(system)
+    runs = []
+    for compiled in (True, False):
+        if not compiled:
+            monkeypatch.setattr(CompiledStepping, "applies", staticmethod(lambda system: False))
+        runs.append(stability.offset_response(vehicle, contact, geometry, 250.0 / 3.6, 3e-3, 0.1, 1e-4))
+    (t, y), (t_python, y_python) = runs
+    assert y.shape == (1001 // 10 + 1, 4) and np.array_equal(t, t_python)
+    assert np.abs(y - 3e-3).max() > 1e-5  # the wheelsets moved
+    assert np.array_equal(y, y_python)

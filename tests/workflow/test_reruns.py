@@ -161,7 +161,13 @@ def test_slurm_profile_dry_run(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     blocks = run.stdout.split("\nrule ")
     profile = yaml.safe_load((root / "workflow/profiles/slurm/config.yaml").read_text())
-    for rule in ("simulate_case_models", "simulate_realisations", "simulate_sweep", "simulate_variants"):
+    for rule in (
+        "compile_kernels",
+        "simulate_case_models",
+        "simulate_realisations",
+        "simulate_sweep",
+        "simulate_variants",
+    ):
         simulate = next(b for b in blocks if b.startswith(f"{rule}:"))
         wanted = profile["set-resources"][rule]
         assert f"mem_mb={wanted['mem_mb']}," in simulate and f"runtime={wanted['runtime']}," in simulate, rule
@@ -234,9 +240,11 @@ def test_irregularity_file_is_an_input_of_its_run(tmp_path):
         "    excitation: {type: file, path: irregularity.txt}\n"
     )
     target, config = ("results/dynamics/file_v300/rigid.nc",), ("--configfile", str(override))
-    (root / target[0]).parent.mkdir(parents=True)
-    (root / target[0]).touch()
-    assert snakemake(root, "--touch", "--cores", "1", "--quiet", *config, targets=target).returncode == 0
+    made = (*target, "results/kernels/compiled.txt")  # the run, and the kernels it waits for (compile_kernels)
+    for path in made:
+        (root / path).parent.mkdir(parents=True, exist_ok=True)
+        (root / path).touch()
+    assert snakemake(root, "--touch", "--cores", "1", "--quiet", *config, targets=made).returncode == 0
     assert scheduled(snakemake(root, "-n", "--quiet", "rules", *config, targets=target)) == {}
     with (root / "irregularity.txt").open("a") as f:
         f.write("400 1e-5 1e-5 0 0\n")
@@ -269,4 +277,6 @@ def test_rigid_run_taking_the_fe_wheelset_mass_reads_the_wheelset_modes(tmp_path
             targets=("results/dynamics/mass_v300/rigid.nc",),
         )
     )
-    assert jobs == ({"compute_wheelset_modes": 1, "simulate_coupled": 1} if needs_modes else {"simulate_coupled": 1})
+    # in the fresh copy the run waits for the kernels too (compile_kernels)
+    expected = {"compile_kernels": 1, "simulate_coupled": 1}
+    assert jobs == ({**expected, "compute_wheelset_modes": 1} if needs_modes else expected)

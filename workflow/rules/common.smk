@@ -410,6 +410,8 @@ ENSEMBLE_CASES = [case for case in white_noise_ensemble() if case not in DECOMPO
 decomposition case has its own run in simulate_case_models, its further realisations in
 simulate_coupled)."""
 SIMULATION_SETTINGS = config["dynamics"]
+KERNELS = "results/kernels/compiled.txt"
+"""What the compile_kernels job writes: the runs it stepped to fill the kernel cache, with their times."""
 
 
 def run_entry(case, model, inputs=simulation_inputs):

@@ -13,11 +13,44 @@
 # Where a series rule makes a file, it takes precedence over simulate_coupled (the rule order at
 # the end); any other run, e.g. of a case added to config cases alone, is a job of
 # simulate_coupled. Their helpers: common.smk.
+#
+# Every rule that steps the coupled model (here, the wear blocks, the nonlinear stability) takes the
+# output of compile_kernels (KERNELS) as an input: it compiles the numba kernels into their cache
+# once, beside the FE stage, so that the first jobs do not each compile them. Its inputs, settings
+# and library are those of the runs, so it reruns where they rerun; an edit of its own script
+# reruns them too.
+
+
+rule compile_kernels:
+    input:
+        vehicle=parameter_file("vehicle"),
+        track=parameter_file("track"),
+        contact=parameter_file("contact"),
+        # any wheelset set serves (the kernels do not depend on its values): the documented set
+        # the calibration starts from, which the pipeline does not compute first
+        wheelset=config["fem"]["wheelset"]["calibration"]["parameter_set"],
+        wheel=config["profiles"]["wheel"],
+        rail=config["profiles"]["rail"],
+    output:
+        KERNELS,
+    params:
+        library=library_source("compile_kernels.py"),
+        settings=SIMULATION_SETTINGS,
+    priority: 50  # first: every run waits for it
+    message:
+        "compile the time loop's kernels into their cache -> {output}"
+    log:
+        "results/logs/compile_kernels.log",
+    benchmark:
+        "results/benchmarks/compile_kernels.tsv"
+    script:
+        "../scripts/compile_kernels.py"
 
 
 rule simulate_coupled:
     input:
         unpack(simulation_inputs),
+        kernels=KERNELS,
     output:
         "results/dynamics/{case}/{model}.nc",
     wildcard_constraints:
@@ -42,6 +75,7 @@ if DECOMPOSITION_CASES:
     rule simulate_case_models:
         input:
             unpack(lambda wildcards: series_inputs([(wildcards.case, m) for m in DECOMPOSITION_MODELS])),
+            kernels=KERNELS,
         output:
             expand("results/dynamics/{{case}}/{model}.nc", model=DECOMPOSITION_MODELS),
         wildcard_constraints:
@@ -65,6 +99,7 @@ if ENSEMBLE_CASES:
     rule simulate_realisations:
         input:
             unpack(lambda wildcards: series_inputs([(run, wildcards.model) for run in realisation_runs(wildcards.case)])),
+            kernels=KERNELS,
         output:
             "results/dynamics/{case}/{model}.nc",
             *(
@@ -93,6 +128,7 @@ if sweep_cases():
     rule simulate_sweep:
         input:
             unpack(lambda wildcards: series_inputs([(case, wildcards.model) for case in sweep_cases()])),
+            kernels=KERNELS,
         output:
             expand("results/dynamics/{case}/{{model}}.nc", case=sweep_cases()),
         wildcard_constraints:
@@ -116,6 +152,7 @@ if variant_cases():
     rule simulate_variants:
         input:
             unpack(lambda wildcards: series_inputs([(case, wildcards.model) for case in variant_cases()])),
+            kernels=KERNELS,
         output:
             expand("results/dynamics/{case}/{{model}}.nc", case=list(variant_cases())),
         wildcard_constraints:

@@ -35,6 +35,7 @@ if SENSITIVITY_CASES:
                     [(case, "elastic") for case in SENSITIVITY_CASES], sensitivity_simulation_inputs
                 )
             ),
+            kernels=KERNELS,
         output:
             expand(SENSITIVITY_RUN, case=SENSITIVITY_CASES),
         params:

@@ -58,6 +58,7 @@ rule compute_nonlinear_stability:
         wheel=config["profiles"]["wheel"],
         rail=config["profiles"]["rail"],
         eigen="results/stability/eigen.nc",
+        kernels=KERNELS,
     output:
         nonlinear="results/stability/nonlinear.nc",
         figure=report(

@@ -26,6 +26,7 @@ if WEAR_CASES and not WEAR:
 rule wear_block:
     input:
         unpack(wear_block_inputs),
+        kernels=KERNELS,
     output:
         "results/wear/{case}/blocks/{block}.nc",
     wildcard_constraints:

@@ -15,6 +15,7 @@ default-resources:
   mem_mb: 1000       # MB; plots max_rss about 200 MB
   cpus_per_task: 1
 set-threads:
+  compile_kernels: 1
   simulate_coupled: 1
   simulate_case_models: 1
   simulate_realisations: 1
@@ -25,6 +26,9 @@ set-threads:
   compute_track_modes: 1
   compute_track_receptance: 1
 set-resources:
+  compile_kernels:           # 55-70 s (the kernels compiled once for every run after it), max_rss 530 MB
+    runtime: 10
+    mem_mb: 1000
   simulate_coupled:          # one run: 9-75 s wall, max_rss 401-606 MB (0.5 s sweep, 1 s harmonic, 2 s white-noise runs)
     runtime: 10
     mem_mb: 1300
