@@ -337,14 +337,21 @@ def quasi_linear_critical_speeds(
 ):
     """Critical speed [m s-1] (:func:`critical_speed`) of the vehicle at each equivalent conicity
     of ``conicities`` [1] (:class:`ConicityContact` on the table model ``contact`` centred at
-    ``eta0`` [m]), bracketed on ``speeds`` [m s-1]; NaN where every speed is stable. Also the
-    name and frequency [Hz] of the mode that loses stability."""
+    ``eta0`` [m]), bracketed on ``speeds`` [m s-1], taken in turn up to the first unstable one;
+    NaN where every speed is stable. Also the name and frequency [Hz] of the mode that loses
+    stability."""
     speeds = check_speeds(speeds, key="speeds")
     out = []
     for conicity in np.asarray(conicities, dtype=float):
         quasi = ConicityContact(contact, conicity, eta0)
-        _, zeta = speed_sweep(vehicle, quasi, geometry, speeds, gyroscopic=gyroscopic, track=track)
-        out.append(critical_speed(vehicle, quasi, geometry, speeds, zeta, gyroscopic=gyroscopic, track=track))
+        zeta = []  # up to the first unstable speed: the lowest crossing is all critical_speed reads
+        for V in speeds:
+            m = linear_modes(vehicle, quasi, geometry, V, gyroscopic=gyroscopic, track=track)[0]
+            zeta.append(m.damping_ratio[least_damped_lateral(m)])
+            if zeta[-1] <= 0:
+                break
+        kept = speeds[: len(zeta)]
+        out.append(critical_speed(vehicle, quasi, geometry, kept, zeta, gyroscopic=gyroscopic, track=track))
     return out
 
 

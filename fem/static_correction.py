@@ -102,7 +102,9 @@ def correction_vectors(h, geometry, kept):
     U = []
     for f in F.T:
         relieved = f - M @ (R @ (R.T @ f))  # inertia relief: the rigid-body share balanced
-        u = free_free_static(h.basis, relieved, 1, geometry.E, geometry.nu, geometry.rho, geometry=geometry)
+        u = free_free_static(
+            h.basis, relieved, 1, geometry.E, geometry.nu, geometry.rho, geometry=geometry, matrices=(h.K, h.M)
+        )
         U.append(u - Phi @ (Phi.T @ (M @ u)))
     V = []
     for r in U:

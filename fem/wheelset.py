@@ -1069,7 +1069,7 @@ def ring_band_load(basis, *, r, y_lo, y_hi, force):
     return f
 
 
-def free_free_static(basis, load, harmonic, E, nu, rho, *, geometry=None):
+def free_free_static(basis, load, harmonic, E, nu, rho, *, geometry=None, matrices=None):
     """Static displacement of a free body of revolution under a self-equilibrated harmonic load.
 
     Solves ``K u = f`` with the rigid-body part removed by the constraints ``R.T M u = 0``
@@ -1080,13 +1080,20 @@ def free_free_static(basis, load, harmonic, E, nu, rho, *, geometry=None):
     attachments, their mass (:func:`attachment_mass`, as in :func:`harmonic_modes`) only weight
     the constraint.
 
+    ``matrices``: ``(K, M)`` of the harmonic on ``basis`` as assembled here, e.g. the ``K``, ``M``
+    of its :class:`HarmonicModes` (:func:`harmonic_modes` assembles them alike), for several loads
+    on one body without assembling them anew.
+
     Raises ``ValueError`` if ``f`` is not balanced, i.e. if its resultant force or moment
     (``R.T f``) exceeds 1e-9 of the total applied load ``sum |f|`` [N].
     """
-    K = asm(stiffness, basis, harmonic=harmonic, E=E, nu=nu).tocsc()
-    M = asm(mass, basis, harmonic=harmonic, rho=rho).tocsc()
-    if geometry is not None and geometry.attachments:
-        M = (M + attachment_mass(basis, geometry, harmonic)).tocsc()
+    if matrices is None:
+        K = asm(stiffness, basis, harmonic=harmonic, E=E, nu=nu).tocsc()
+        M = asm(mass, basis, harmonic=harmonic, rho=rho).tocsc()
+        if geometry is not None and geometry.attachments:
+            M = (M + attachment_mass(basis, geometry, harmonic)).tocsc()
+    else:
+        K, M = matrices
     T = axis_constraints(basis, harmonic)
     R = rigid_fields(basis, harmonic)
     f = np.asarray(load, dtype=float)

@@ -120,6 +120,12 @@ def test_quasi_linear_critical_speed_falls_with_conicity(model):
     assert own.speed == pytest.approx(reference.speed, abs=0.1)
     assert reference.speed > higher.speed > highest.speed
     assert higher.mode_kind == highest.mode_kind == "bogie hunting"
+    # the speeds are taken up to the first unstable one: the result of the whole sweep, to the bit
+    quasi = stability.ConicityContact(contact, 0.4, eta0)
+    _, zeta = stability.speed_sweep(vehicle, quasi, g, speeds)
+    first = np.flatnonzero(zeta <= 0)[0]
+    assert 0 < first < zeta.size - 1  # a crossing inside the list, with speeds after it
+    assert stability.critical_speed(vehicle, quasi, g, speeds, zeta) == highest
 
 
 def _time_domain_mode(model, values, V, mode, duration, dt, track=None):
