@@ -227,11 +227,11 @@ stability:
   # rigid perfect rails with the configured contact model (dynamics.contact_model), the coupled
   # model integrated at each speed; a run is a sustained limit cycle when its half peak-to-peak
   # amplitude over the last quarter is at least 0.01 mm (dynamics.stability.AMPLITUDE_FLOOR) and a
-  # tenth of that over the second quarter. Cost: about 2.5 s of wall time per second of simulated
-  # time with the multi-point contact (one core), so 8 speeds x 2 offsets x 3 s ~ 2 min; 3 s rather
-  # than the 4 s of benchmarks/bench_stability.py (200-550 km/h), whose amplitudes 2 s already
-  # reproduce to 0.01 mm. The equivalent conicity is computed on amplitudes spaced evenly over
-  # the range.
+  # tenth of that over the second quarter. Cost: about 0.45 s of wall time per second of simulated
+  # time with the multi-point contact (one core, the compiled loop on rigid rails), so 8 speeds x 2
+  # offsets x 3 s ~ 22 s; 3 s rather than the 4 s of benchmarks/bench_stability.py (200-550 km/h),
+  # whose amplitudes 2 s already reproduce to 0.01 mm. The equivalent conicity is computed on
+  # amplitudes spaced evenly over the range.
   nonlinear:
     speeds_kmh: [200, 225, 250, 300, 350, 400, 450, 500]  # km/h, strictly increasing
     offsets_mm: [1.0, 3.0]                   # mm, initial lateral offset of every wheelset
