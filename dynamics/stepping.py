@@ -1,11 +1,12 @@
 """Compiled time stepping of the coupled system: the steps between two checks in one call, with their samples.
 
 :func:`dynamics.integrate.integrate` steps any ``acceleration(t, u, v)`` from Python, one call
-per step. On the modal track with the multi-point contact search (the study's model) the whole
-step compiles: :func:`_advance` runs Zhai's update (:func:`dynamics.integrate._zhai_update`),
-the coupled acceleration (:func:`_modal_acceleration`: the wheels' positions, the irregularity
-and the out-of-roundness under them, the rail modes' sines, the poses, the contact patches, the
-loads, :func:`dynamics.system._coupled_accelerations`), the held DOFs, the stiffness filter and
+per step. On the modal track with the multi-point contact search (the study's model), and on rigid
+rails (a track without modes: the nonlinear stability's runs), the whole step compiles:
+:func:`_advance` runs Zhai's update (:func:`dynamics.integrate._zhai_update`), the coupled
+acceleration (:func:`_modal_acceleration`: the wheels' positions, the irregularity and the
+out-of-roundness under them, the rail modes' sines, the poses, the contact patches, the loads,
+:func:`dynamics.system._coupled_accelerations`), the held DOFs, the stiffness filter and
 the implicit creep damping's solve (:func:`dynamics.system._creep_damping_correction`), for as
 many steps as the integrator asks between its checks (``integrate(..., advance=)``), and after
 every stored step the output sample (:func:`_store`, the quantities of

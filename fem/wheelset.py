@@ -638,6 +638,17 @@ def rigid_fields(basis, harmonic):
     return R
 
 
+def harmonic_matrices(basis, harmonic, E, nu, rho, *, geometry=None):
+    """Stiffness and mass matrices ``(K, M)`` (CSC) of one harmonic of a body of revolution on
+    ``basis`` (:func:`fem.forms.stiffness`, :func:`fem.forms.mass`); with a ``geometry`` that has
+    attachments, their mass (:func:`attachment_mass`) is added to ``M``."""
+    K = asm(stiffness, basis, harmonic=harmonic, E=E, nu=nu).tocsc()
+    M = asm(mass, basis, harmonic=harmonic, rho=rho).tocsc()
+    if geometry is not None and geometry.attachments:
+        M = (M + attachment_mass(basis, geometry, harmonic)).tocsc()
+    return K, M
+
+
 def harmonic_modes(mesh, harmonic, E, nu, rho, max_frequency, *, geometry=None):
     """Free-free modes below ``max_frequency`` [Hz] of one harmonic of a body of revolution.
 
@@ -647,10 +658,7 @@ def harmonic_modes(mesh, harmonic, E, nu, rho, max_frequency, *, geometry=None):
     (:func:`attachment_mass`) is added to ``M``.
     """
     basis = Basis(mesh, ElementVector(ElementQuad2(), 3))
-    K = asm(stiffness, basis, harmonic=harmonic, E=E, nu=nu).tocsc()
-    M = asm(mass, basis, harmonic=harmonic, rho=rho).tocsc()
-    if geometry is not None and geometry.attachments:
-        M = (M + attachment_mass(basis, geometry, harmonic)).tocsc()
+    K, M = harmonic_matrices(basis, harmonic, E, nu, rho, geometry=geometry)
     T = axis_constraints(basis, harmonic)
     frequency, phi = solve_modes((T.T @ K @ T).tocsc(), (T.T @ M @ T).tocsc(), max_frequency)
     phi = T @ phi
@@ -1080,20 +1088,14 @@ def free_free_static(basis, load, harmonic, E, nu, rho, *, geometry=None, matric
     attachments, their mass (:func:`attachment_mass`, as in :func:`harmonic_modes`) only weight
     the constraint.
 
-    ``matrices``: ``(K, M)`` of the harmonic on ``basis`` as assembled here, e.g. the ``K``, ``M``
-    of its :class:`HarmonicModes` (:func:`harmonic_modes` assembles them alike), for several loads
-    on one body without assembling them anew.
+    ``matrices``: ``(K, M)`` of the harmonic on ``basis`` (:func:`harmonic_matrices`, e.g. the
+    ``K``, ``M`` of its :class:`HarmonicModes`), for several loads on one body without assembling
+    them anew.
 
     Raises ``ValueError`` if ``f`` is not balanced, i.e. if its resultant force or moment
     (``R.T f``) exceeds 1e-9 of the total applied load ``sum |f|`` [N].
     """
-    if matrices is None:
-        K = asm(stiffness, basis, harmonic=harmonic, E=E, nu=nu).tocsc()
-        M = asm(mass, basis, harmonic=harmonic, rho=rho).tocsc()
-        if geometry is not None and geometry.attachments:
-            M = (M + attachment_mass(basis, geometry, harmonic)).tocsc()
-    else:
-        K, M = matrices
+    K, M = harmonic_matrices(basis, harmonic, E, nu, rho, geometry=geometry) if matrices is None else matrices
     T = axis_constraints(basis, harmonic)
     R = rigid_fields(basis, harmonic)
     f = np.asarray(load, dtype=float)
