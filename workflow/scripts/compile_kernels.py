@@ -37,7 +37,9 @@ STEPS = 8  # time steps of lead-in and of output each: enough for the loop, its 
 
 def main(inputs, output, settings, log_path):
     logging.basicConfig(filename=log_path, level=logging.INFO, force=True)
-    values = {name: load_parameter_set(inputs[name]) for name in ("vehicle", "track", "contact", "wheelset")}
+    values = {
+        f"{name}_values": load_parameter_set(inputs[name]) for name in ("vehicle", "track", "contact", "wheelset")
+    }
     wheel, rail = load_profile(inputs.wheel), load_profile(inputs.rail)
     dt = float(settings["time_step"])
     settings = dict(settings, lead_in=STEPS * dt, output_step=dt)
@@ -46,15 +48,7 @@ def main(inputs, output, settings, log_path):
         start = time.perf_counter()
         case = {"speed_kmh": SPEED_KMH, "time_step": dt, "duration": STEPS * dt, "excitation": excitation}
         built = build(
-            "compile_kernels",
-            dict(case, wheelset_mass="vehicle"),
-            settings,
-            vehicle_values=values["vehicle"],
-            track_values=values["track"],
-            contact_values=values["contact"],
-            wheelset_values=values["wheelset"],
-            wheel=wheel,
-            rail=rail,
+            "compile_kernels", dict(case, wheelset_mass="vehicle"), settings, wheel=wheel, rail=rail, **values
         )
         run(built, settings).close()
         lines.append(f"rigid wheelsets, {excitation['type']} irregularity: {time.perf_counter() - start:.1f} s")
