@@ -26,7 +26,7 @@ set-threads:
   compute_track_modes: 1
   compute_track_receptance: 1
 set-resources:
-  compile_kernels:           # 55-70 s (the kernels compiled once for every run after it), max_rss 530 MB
+  compile_kernels:           # 48-70 s (the kernels compiled once for every run after it), max_rss 530 MB
     runtime: 10
     mem_mb: 1000
   simulate_coupled:          # one run: 9-75 s wall, max_rss 401-606 MB (0.5 s sweep, 1 s harmonic, 2 s white-noise runs)
