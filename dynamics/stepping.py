@@ -358,7 +358,8 @@ class CompiledStepping:
 
 _EMPTY = np.empty(0)
 # track_forces' operands of a track without modes or sleepers (never called: no track DOFs), of
-# the types of Track.force_operands, so that the loop compiles once for both
+# the numba types of Track.force_operands, so that the loop compiles once for both (tested); the
+# pad reaction Fortran-ordered as the track's, which an empty array cannot be (it is both orders)
 _NO_TRACK_FORCES = (
     np.zeros(0, np.int64),
     _EMPTY,
@@ -368,7 +369,7 @@ _NO_TRACK_FORCES = (
     np.zeros((0, 4), np.int64),
     _EMPTY,
     np.empty((0, 0)),
-    np.empty((0, 0)),
+    np.zeros((2, 2), order="F"),
     np.empty((0, 0)),
     _EMPTY,
 )

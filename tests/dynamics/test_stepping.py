@@ -11,9 +11,11 @@ Python step raises.
 
 import dataclasses
 
+import numba
 import numpy as np
 import pytest
 
+from dynamics import stepping
 from dynamics.excitation import HarmonicIrregularity, SampledIrregularity, at_rails_kernel, excitation_from_config
 from dynamics.simulate import ContactTableExit, build, run
 from dynamics.stepping import CompiledStepping
@@ -163,3 +165,13 @@ def test_rigid_rails_step_compiled_as_in_python(inputs, monkeypatch):
     assert y.shape == (1001 // 10 + 1, 4) and np.array_equal(t, t_python)
     assert np.abs(y - 3e-3).max() > 1e-5  # the wheelsets moved
     assert np.array_equal(y, y_python)
+
+
+def test_rigid_rails_take_the_modal_tracks_compiled_loop(inputs):
+    # the operands of rigid rails have the numba types of the modal track's, so that the nonlinear
+    # stability's runs use the loop the simulations compiled instead of compiling their own
+    built = build(
+        "harmonic_v300", dict(CONFIG["cases"]["harmonic_v300"], duration=0.01), dict(CONFIG["dynamics"], lead_in=0.01),
+        model="rigid", **inputs,
+    )  # fmt: skip
+    assert numba.typeof(stepping._NO_TRACK_FORCES) == numba.typeof(built.system.track.force_operands)
