@@ -35,7 +35,7 @@ set-resources:
   simulate_case_models:      # five runs: 15-18 s, max_rss 335-346 MB
     runtime: 10
     mem_mb: 1300
-  simulate_realisations:     # eight runs: 15-17 s, 57 s compiling the kernels first; max_rss 337-586 MB
+  simulate_realisations:     # eight runs: 15-20 s, max_rss 337-586 MB
     runtime: 10
     mem_mb: 1300
   simulate_sweep:            # eleven runs: 20-21 s, max_rss 338-340 MB
@@ -44,7 +44,7 @@ set-resources:
   simulate_variants:         # six runs: 19-25 s, max_rss 345-389 MB
     runtime: 10
     mem_mb: 1300
-  simulate_sensitivity:      # four runs: 63 s compiling the kernels first, max_rss 570 MB
+  simulate_sensitivity:      # four runs: 12-14 s, max_rss 570 MB
     runtime: 10
     mem_mb: 1300
   compute_wheelset_modes:    # 7.5-9.3 s, max_rss 266-394 MB
